@@ -103,7 +103,8 @@ BearingForceModel::BearingForceModel(const BearingSetup& setup, const RingSpeeds
     : setup_(setup) {
   const BearingGeometry& g = setup_.geometry;
   ValidateSetupWithoutDefects(setup_, &stiffness_, &clearance_);
-  if (setup_.speed_effects.centrifugal) {
+  speed_effects_ = setup_.speed_effects.centrifugal;
+  if (speed_effects_) {
     // At the mean cage speed: a slip's walk changes F_c by twice its spread, which is left out.
     const double cage = CalcCageSpeed(g, speeds) * (1 - setup_.cage_slip.mean);
     centrifugal_force_ = RollerMass(g) * cage * cage * 0.5 * g.pitch_diameter;
@@ -131,8 +132,6 @@ BearingForceModel::BearingForceModel(const BearingSetup& setup, const RingSpeeds
       throw e.Within(IndexedName("defects", i));
     }
     defect_locations_.push_back(&internal::FindDefectLocationModel(setup_.defects[i].location));
-    has_roller_defect_ =
-        has_roller_defect_ || setup_.defects[i].location == DefectLocation::kRollingElement;
   }
 }
 
@@ -170,7 +169,6 @@ Eigen::Vector3d BearingForceModel::SumHealthyForces(const Eigen::Vector3d& e, do
     const BearingPose& pose, DefectContact* contacts) const {
   const BearingGeometry& g = setup_.geometry;
   std::array<internal::DefectHit, internal::kMaxDefectHitsPerRow> hits;
-  const double spin = has_roller_defect_ ? CalcRollerSpinAngle(g, pose) : 0.0;
   int count = 0;
   for (std::size_t d = 0; d < defect_geometry_.size(); ++d) {
     const DefectGeometry& dg = defect_geometry_[d];
@@ -179,8 +177,7 @@ Eigen::Vector3d BearingForceModel::SumHealthyForces(const Eigen::Vector3d& e, do
       const internal::RowPose row{.row = j,
                                   .rollers_per_row = g.rollers_per_row,
                                   .row_offset = row_offset_[j],
-                                  .pose = pose,
-                                  .roller_spin_angle = spin};
+                                  .pose = pose};
       const int found = defect_locations_[d]->find_hits(dg, row, hits.data());
       for (int k = 0; k < found; ++k) {
         const internal::DefectHit& hit = hits[k];
@@ -309,6 +306,16 @@ Eigen::Vector3d BearingForceModel::CalcSpeedDefectCorrection(const Eigen::Vector
   return correction;
 }
 
+Eigen::Vector3d BearingForceModel::CalcSpeedForce(const Eigen::Vector3d& e, const BearingPose& pose,
+                                                  double cos_cage, double sin_cage,
+                                                  RollerLoads* rollers, RollerArray* loads) const {
+  Eigen::Vector3d force = SumSpeedForces(e, cos_cage, sin_cage, rollers, loads);
+  if (!defect_geometry_.empty()) {
+    force += CalcSpeedDefectCorrection(e, pose, cos_cage, sin_cage, rollers, loads);
+  }
+  return force;
+}
+
 void BearingForceModel::CalcRollerGeometry(const Eigen::Vector3d& e, const BearingPose& pose,
                                            RollerGeometry* out) const {
   // Rotating precomputed base angles by the cage angle avoids 2N trig calls per sample.
@@ -323,12 +330,8 @@ void BearingForceModel::CalcRollerGeometry(const Eigen::Vector3d& e, const Beari
 Eigen::Vector3d BearingForceModel::CalcForce(const Eigen::Vector3d& e,
                                              const BearingPose& pose) const {
   const double c = std::cos(pose.cage_angle), s = std::sin(pose.cage_angle);
-  if (HasSpeedEffects()) {
-    Eigen::Vector3d force = SumSpeedForces(e, c, s, nullptr, nullptr);
-    if (!defect_geometry_.empty()) {
-      force += CalcSpeedDefectCorrection(e, pose, c, s, nullptr, nullptr);
-    }
-    return force;
+  if (HasSpeedEffects()) [[unlikely]] {
+    return CalcSpeedForce(e, pose, c, s, nullptr, nullptr);
   }
   Eigen::Vector3d force = SumHealthyForces<false>(e, c, s, nullptr);
   if (!defect_geometry_.empty()) force += CalcDefectCorrection(e, pose, c, s, nullptr, nullptr);
@@ -340,11 +343,8 @@ Eigen::Vector3d BearingForceModel::CalcForceAndRollerLoads(const Eigen::Vector3d
                                                            RollerArray* loads) const {
   const double c = std::cos(pose.cage_angle), s = std::sin(pose.cage_angle);
   loads->resize(roller_count_);
-  if (HasSpeedEffects()) {
-    Eigen::Vector3d force = SumSpeedForces(e, c, s, nullptr, loads);
-    if (!defect_geometry_.empty())
-      force += CalcSpeedDefectCorrection(e, pose, c, s, nullptr, loads);
-    return force;
+  if (HasSpeedEffects()) [[unlikely]] {
+    return CalcSpeedForce(e, pose, c, s, nullptr, loads);
   }
   Eigen::Vector3d force = SumHealthyForces<true>(e, c, s, loads);
   if (!defect_geometry_.empty()) force += CalcDefectCorrection(e, pose, c, s, nullptr, loads);
@@ -357,14 +357,11 @@ Eigen::Vector3d BearingForceModel::CalcForce(const Eigen::Vector3d& e, const Bea
   CalcRollerGeometry(e, pose, &r);
   ResizeRollers(roller_count_, rollers);
   if (HasSpeedEffects()) {
-    const double c = std::cos(pose.cage_angle), s = std::sin(pose.cage_angle);
-    Eigen::Vector3d force = SumSpeedForces(e, c, s, rollers, nullptr);
     for (int k = 0; k < roller_count_; ++k) {
       rollers->angle(k) = std::atan2(r.sin_beta(k), r.cos_beta(k));
     }
-    if (!defect_geometry_.empty())
-      force += CalcSpeedDefectCorrection(e, pose, c, s, rollers, nullptr);
-    return force;
+    return CalcSpeedForce(e, pose, std::cos(pose.cage_angle), std::sin(pose.cage_angle), rollers,
+                          nullptr);
   }
   rollers->deflection = r.distance - deflection_offset_;
   const RollerArray compression = rollers->deflection.max(0.0);

@@ -130,6 +130,7 @@ DefectGeometry CalcDefectGeometry(const Defect& d, const BearingGeometry& g,
   DefectGeometry out;
   out.defect = d;
   out.surface_radius = site.surface_radius;
+  out.spin_ratio = site.spin_ratio;
   const double half_chord =
       std::visit([](const auto& shape) { return shape.HalfWidth(); }, d.shape);
   out.chord_width = 2 * half_chord;

@@ -45,14 +45,17 @@ DefectSite RollerSite(const Defect& defect, const BearingGeometry& g) {
           .contacts = {RollerContactSite(RollerContact::kInnerRace, InnerContactCurvatures(g),
                                          roller_curvature),
                        RollerContactSite(RollerContact::kOuterRace, OuterContactCurvatures(g),
-                                         roller_curvature)}};
+                                         roller_curvature)},
+          .spin_ratio = OuterRollingRadius(g) / (0.5 * g.roller_diameter)};
 }
 
 // x − 2π round(x / 2π), in (−π, π]: floor, not trigonometry, on the hot path.
 double Wrap(double x) { return x - kTwoPi * std::floor(x / kTwoPi + 0.5); }
 
 int FindRollerHits(const DefectGeometry& dg, const RowPose& row, DefectHit* hits) {
-  const double chi = dg.defect.position_angle + row.roller_spin_angle;
+  // The spin angle (CalcRollerSpinAngle) from the pose, with the ratio of its site.
+  const double spin = dg.spin_ratio * (row.pose.outer_ring_angle - row.pose.cage_angle);
+  const double chi = dg.defect.position_angle + spin;
   const double half_width = 0.5 * dg.angular_width;
   const int roller = row.row * row.rollers_per_row + dg.defect.roller;
   int count = 0;

@@ -148,7 +148,11 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
   }();
   ForceProfile out = StartProfile(spec, model, motion);
   // The sampling loop stays here, on the profile it fills: through a pointer the compiler would
-  // reload the arrays' storage after every (opaque) force evaluation (measured, a few %).
+  // reload the arrays' storage after every (opaque) force evaluation (measured, a few %). For the
+  // same reason a constant cage speed is read into locals: PoseAt(t) without a walk, exactly.
+  const bool varying = motion.HasVaryingCageSpeed();
+  const double cage_speed = motion.constant_cage_speed();
+  const RingSpeeds speeds = spec.speeds;
   out.fx.resize(n);
   out.fy.resize(n);
   out.fz.resize(n);
@@ -161,7 +165,11 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
       out.cancelled = true;
       break;
     }
-    const BearingPose pose = motion.PoseAt(i / spec.sample_rate);
+    const double t = i / spec.sample_rate;
+    const BearingPose pose = varying ? motion.PoseAt(t)
+                                     : BearingPose{.cage_angle = cage_speed * t,
+                                                   .inner_ring_angle = speeds.inner * t,
+                                                   .outer_ring_angle = speeds.outer * t};
     Eigen::Vector3d f;
     if (spec.keep_roller_loads) {
       f = model.CalcForceAndRollerLoads(e, pose, &loads);

@@ -31,16 +31,15 @@ struct DefectContactSite {
 struct DefectSite {
   double surface_radius;  // rolling radius of the defected surface: s = radius · angle, in m
   std::vector<DefectContactSite> contacts;
+  double spin_ratio = 0;  // DefectGeometry::spin_ratio
 };
 
-// Roller i of row `row` sits at β = 2πi/N + pose.cage_angle + row_offset (docs/MODEL.md §3) and
-// has spun by roller_spin_angle relative to the cage (CalcRollerSpinAngle).
+// Roller i of row `row` sits at β = 2πi/N + pose.cage_angle + row_offset (docs/MODEL.md §3).
 struct RowPose {
   int row;
   int rollers_per_row;  // N
   double row_offset;    // β_0 + s_j Δ, in rad
   const BearingPose& pose;
-  double roller_spin_angle;  // in rad
 };
 
 // A roller contact under the defect: roller j·N + i, its law in DefectGeometry::contacts, and the

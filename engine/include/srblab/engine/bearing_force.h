@@ -148,12 +148,19 @@ class BearingForceModel {
   Eigen::Vector3d CalcSpeedDefectCorrection(const Eigen::Vector3d& e, const BearingPose& pose,
                                             double cos_cage, double sin_cage, RollerLoads* rollers,
                                             RollerArray* loads) const;
-  bool HasSpeedEffects() const { return setup_.speed_effects.centrifugal; }
+  // The whole evaluation with speed effects; kept out of line, so that the paper's path stays
+  // as compact as it was.
+  [[gnu::noinline]] Eigen::Vector3d CalcSpeedForce(const Eigen::Vector3d& e,
+                                                   const BearingPose& pose, double cos_cage,
+                                                   double sin_cage, RollerLoads* rollers,
+                                                   RollerArray* loads) const;
+  bool HasSpeedEffects() const { return speed_effects_; }
 
   BearingSetup setup_;
   ContactStiffness stiffness_;
   OperatingClearance clearance_;
   double centrifugal_force_ = 0;  // F_c, in N
+  bool speed_effects_ = false;    // setup_.speed_effects.centrifugal, next to the hot members
   int roller_count_ = 0;
   double deflection_offset_ = 0;     // r_out + r_in − d_r: δ = A − this
   RollerArray base_cos_, base_sin_;  // cos, sin of 2πi/N + β_0 + s_j Δ
@@ -162,8 +169,7 @@ class BearingForceModel {
   std::vector<DefectGeometry> defect_geometry_;
   // The placement of each defect (where it is at a pose), from its location.
   std::vector<const internal::DefectLocationModel*> defect_locations_;
-  double row_offset_[2] = {0, 0};   // β_0 + s_j Δ per row, in rad
-  bool has_roller_defect_ = false;  // a defect rides on a roller: poses need the spin angle
+  double row_offset_[2] = {0, 0};  // β_0 + s_j Δ per row, in rad
 };
 
 }  // namespace srblab::engine

@@ -92,7 +92,10 @@ struct DefectGeometry {
   double chord_width = 0;           // w: extent along the surface where h > 0, in m
   double angular_width = 0;         // φ_w = w / surface_radius, in rad
   double min_curvature_radius = 0;  // min of R_D(s) over the defect, in m (∞ if not resolved)
-  double healthy_stiffness = 0;     // k_tot of the healthy races, in N/m^1.5
+  // The defected surface's turn per rad of θ_out − θ_c: R_out / (d_r/2) on a roller (its spin,
+  // CalcRollerSpinAngle), 0 on a race.
+  double spin_ratio = 0;
+  double healthy_stiffness = 0;  // k_tot of the healthy races, in N/m^1.5
   // One law per roller contact the defect can be under: one for a race defect.
   std::vector<DefectContactLaw> contacts;
   // Things the model allows but the caller should know (e.g. wider than the roller spacing).

@@ -98,6 +98,9 @@ class BearingMotion {
   }
   double CageSpeedAt(double t) const;                         // ω_c(t), in rad/s
   double kinematic_cage_speed() const { return kinematic_; }  // ω_c without slip, in rad/s
+  // True when the cage speed varies (a slip with a spread); else it is constant_cage_speed().
+  bool HasVaryingCageSpeed() const { return !steps_.empty(); }
+  double constant_cage_speed() const { return cage_speed_; }  // in rad/s
   CageSpeedStatistics CageSpeedOver(double t0, double t1) const;
 
  private:
