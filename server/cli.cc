@@ -6,15 +6,18 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <thread>
 
+#include "http_util.h"
 #include "plot_png.h"
 #include "srblab/api/service.h"
 #include "srblab/server/run_store.h"
@@ -29,6 +32,9 @@ constexpr int kMaxWorkers = 1024;
 constexpr int kMaxQueue = 100000;
 constexpr int kMaxRetainedRuns = 100000000;
 constexpr int kMaxStoreMb = 1 << 24;  // 16 TiB
+constexpr int kMaxTimeoutS = 3600;
+constexpr int kMaxConnections = 1 << 20;
+constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
 
 int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
   static const std::regex kInt("[0-9]{1,9}");
@@ -80,18 +86,69 @@ bool SafeName(const std::string& name) {
   return std::regex_match(name, kName);
 }
 
-bool AcceptsCsv(const api::RouteInfo& route) {
-  return std::find(route.accepts.begin(), route.accepts.end(), api::MediaType::kCsv) !=
-         route.accepts.end();
+bool Accepts(const api::RouteInfo& route, api::MediaType type) {
+  return std::find(route.accepts.begin(), route.accepts.end(), type) != route.accepts.end();
 }
 
-// "diagnose": the routes that take a measured signal as CSV, for the usage message.
-std::string CsvRouteNames() {
+// "diagnose": the routes that take a signal file of this type, for the usage message.
+std::string RouteNamesAccepting(api::MediaType type) {
   std::string names;
   for (const api::RouteInfo& r : api::ComputeRoutes()) {
-    if (AcceptsCsv(r)) names += (names.empty() ? "" : ", ") + r.name;
+    if (Accepts(r, type)) names += (names.empty() ? "" : ", ") + r.name;
   }
   return names;
+}
+
+// The connection gate's settings (http_server.h), each as a flag and an environment variable.
+struct ConnectionSetting {
+  const char* flag;
+  const char* env;
+  int lo, hi;
+  void (*set)(ServerOptions&, int);
+};
+
+constexpr ConnectionSetting kConnectionSettings[] = {
+    {"--header-timeout", "SRBLAB_HEADER_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.header_timeout = std::chrono::seconds(v); }},
+    {"--body-timeout", "SRBLAB_BODY_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.body_timeout = std::chrono::seconds(v); }},
+    {"--body-min-rate", "SRBLAB_BODY_MIN_RATE", 1, kMaxBodyRateKib,
+     [](ServerOptions& o, int v) { o.body_min_rate_kib = v; }},
+    {"--keep-alive-timeout", "SRBLAB_KEEP_ALIVE_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.keep_alive_timeout = std::chrono::seconds(v); }},
+    {"--max-connections", "SRBLAB_MAX_CONNECTIONS", 0, kMaxConnections,
+     [](ServerOptions& o, int v) { o.max_connections = v; }},
+    {"--max-connections-per-address", "SRBLAB_MAX_CONNECTIONS_PER_ADDRESS", 0, kMaxConnections,
+     [](ServerOptions& o, int v) { o.max_connections_per_address = v; }},
+};
+
+template <typename Env>
+void ParseConnectionEnv(const Env& env, ServerOptions& o) {
+  for (const ConnectionSetting& s : kConnectionSettings) {
+    if (auto v = env(s.env); !v.empty()) s.set(o, ParseInt(s.env, v, s.lo, s.hi));
+  }
+}
+
+bool TakeConnectionFlag(const std::vector<std::string>& args, std::size_t& i, ServerOptions& o) {
+  for (const ConnectionSetting& s : kConnectionSettings) {
+    std::string v;
+    if (TakeValue(args, i, s.flag, &v)) {
+      s.set(o, ParseInt(s.flag, v, s.lo, s.hi));
+      return true;
+    }
+  }
+  return false;
+}
+
+// The signal media type of a request file, by its extension (.csv, .wav, .flac).
+std::optional<api::MediaType> SignalFileType(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".csv") return api::MediaType::kCsv;
+  if (ext == ".wav") return api::MediaType::kWav;
+  if (ext == ".flac") return api::MediaType::kFlac;
+  return std::nullopt;
 }
 
 int Serve(const ServerOptions& options) {
@@ -117,6 +174,23 @@ int Serve(const ServerOptions& options) {
   std::printf("srblab %s listening on http://%s:%d (%s)\n", Version(), options.host.c_str(),
               server->port(), store.c_str());
   std::fflush(stdout);
+  const HttpServer::ConnectionLimits limits = server->connection_limits();
+  const std::string per_address =
+      limits.max_connections_per_address > 0
+          ? std::to_string(limits.max_connections_per_address) + " per address"
+          : std::string("no per-address cap");
+  std::fprintf(stderr, "srblab: up to %d connections (%s); open-file limit %llu%s\n",
+               limits.max_connections, per_address.c_str(),
+               static_cast<unsigned long long>(limits.open_files),
+               limits.open_files > limits.open_files_before
+                   ? (" (raised from " + std::to_string(limits.open_files_before) + ")").c_str()
+                   : "");
+  if (options.max_connections > limits.max_connections) {
+    std::fprintf(stderr,
+                 "srblab: --max-connections %d lowered to %d to stay below the open-file "
+                 "limit\n",
+                 options.max_connections, limits.max_connections);
+  }
 
   std::atomic<bool> serving_done{false};
   std::thread waiter([&] {
@@ -153,21 +227,35 @@ usage:
   srblab serve [--host 127.0.0.1] [--port 8080] [--data-dir ./data] [--workers N]
                [--queue N] [--http-threads N] [--token T] [--cors ORIGIN]
                [--drain-timeout SECONDS] [--read-timeout SECONDS]
-               [--write-timeout SECONDS] [--keep-alive-timeout SECONDS] [--store sqlite|postgresql://...]
+               [--write-timeout SECONDS] [--keep-alive-timeout SECONDS]
+               [--header-timeout SECONDS] [--body-timeout SECONDS] [--body-min-rate KIB_PER_S]
+               [--max-connections N] [--max-connections-per-address N]
+               [--store sqlite|postgresql://...]
                [--instance NAME] [--max-runs N] [--max-store-mb MB] [--quiet]
       HTTP service. --port 0 picks a free port (printed on stdout). --store sqlite (the
       default) keeps runs in DATA_DIR/srblab.db; --store postgresql://user:pass@host/db
       shares them between replicas, each with its own --instance name (default: hostname).
       --max-runs / --max-store-mb evict the oldest finished, unpinned runs beyond that many
       runs or MiB (0: no limit, the default); their URLs then answer 410.
+      Connections wait in an event loop until a request is whole: its head must arrive within
+      --header-timeout (10) of its first byte and its body within --body-timeout (10) plus
+      its size at --body-min-rate KiB/s (64), else 408; an idle connection is closed after
+      --keep-alive-timeout (5). At most --max-connections (0: 4096, below the open-file
+      limit) are held, --max-connections-per-address (64; 0: no cap, behind a front) from
+      one address, else 503.
       Environment: SRBLAB_HOST, SRBLAB_PORT, SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE,
       SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
-      SRBLAB_MAX_STORE_MB (flags win).
+      SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT, SRBLAB_BODY_MIN_RATE,
+      SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS, SRBLAB_MAX_CONNECTIONS_PER_ADDRESS
+      (flags win).
       SIGTERM/SIGINT drain and exit 0.
   srblab run REQUEST.json --out DIR [--route NAME]
+  srblab run SIGNAL.csv|.wav|.flac --route diagnose --out DIR [--set NAME=VALUE ...]
       One computation without HTTP: writes DIR/result.json, every CSV and PNG, and prints
       their paths. REQUEST.json is {"route": "force-profile", "request": {...}} or a bare
-      request body with --route.
+      request body with --route. A signal file takes the request's other fields from --set,
+      as the HTTP route takes them from query parameters (--set speed_rpm=1796
+      --set bearing.rows=1).
   srblab version
   srblab --help
 )";
@@ -196,6 +284,7 @@ ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetE
   if (auto v = env("SRBLAB_MAX_STORE_MB"); !v.empty()) {
     o.max_store_mb = ParseInt("SRBLAB_MAX_STORE_MB", v, 0, kMaxStoreMb);
   }
+  ParseConnectionEnv(env, o);
 
   for (std::size_t i = 0; i < args.size(); ++i) {
     std::string v;
@@ -223,8 +312,8 @@ ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetE
       o.read_timeout = std::chrono::seconds(ParseInt("--read-timeout", v, 1, 3600));
     } else if (TakeValue(args, i, "--write-timeout", &v)) {
       o.write_timeout = std::chrono::seconds(ParseInt("--write-timeout", v, 1, 3600));
-    } else if (TakeValue(args, i, "--keep-alive-timeout", &v)) {
-      o.keep_alive_timeout = std::chrono::seconds(ParseInt("--keep-alive-timeout", v, 1, 3600));
+    } else if (TakeConnectionFlag(args, i, o)) {
+      continue;
     } else if (TakeValue(args, i, "--store", &v)) {
       if (v.empty()) throw UsageError("--store must not be empty (sqlite or postgresql://...)");
       o.store = v;
@@ -252,6 +341,12 @@ RunOptions ParseRunOptions(const std::vector<std::string>& args) {
       o.out_dir = v;
     } else if (TakeValue(args, i, "--route", &v)) {
       o.route = v;
+    } else if (TakeValue(args, i, "--set", &v)) {
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw UsageError("--set wants NAME=VALUE, got '" + v + "'");
+      }
+      o.fields.emplace(v.substr(0, eq), v.substr(eq + 1));
     } else if (!args[i].empty() && args[i][0] == '-') {
       throw UsageError("run: unknown flag '" + args[i] + "'");
     } else if (o.request_file.empty()) {
@@ -269,14 +364,16 @@ std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
                                                   const std::function<void(double)>& progress) {
   const std::string text = ReadFile(options.request_file);
   json body;
+  json reference;  // an example's printed values, drawn over its plot (docs/VALIDATION.md)
   std::string route = options.route;
-  if (options.request_file.extension() == ".csv") {
-    if (route.empty() || !AcceptsCsv(api::FindRoute(route))) {
-      throw UsageError("run: a .csv signal needs --route with one of: " + CsvRouteNames());
+  if (const auto type = SignalFileType(options.request_file)) {
+    if (route.empty() || !Accepts(api::FindRoute(route), *type)) {
+      throw UsageError("run: a " + options.request_file.extension().string() +
+                       " signal needs --route with one of: " + RouteNamesAccepting(*type));
     }
-    json signal = api::ParseCsvSignal(text);
-    body = signal.is_object() ? signal : json{{"signal", signal}};
+    body = api::SignalRequestFromBody(*type, text, FieldsFromParameters(options.fields));
   } else {
+    if (!options.fields.empty()) throw UsageError("run: --set is for .csv, .wav and .flac signals");
     try {
       body = json::parse(text);
     } catch (const json::parse_error& e) {
@@ -292,6 +389,7 @@ std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
         throw UsageError("run: --route " + route + " but the file says " + file_route);
       }
       route = file_route;
+      if (body.contains("reference")) reference = body["reference"];
       json request = body["request"];
       body = request;
     }
@@ -323,6 +421,13 @@ std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
     if (!SafeName(name)) continue;
     const auto path = options.out_dir / (name + ".png");
     const std::vector<uint8_t> png = RenderPlotPng(info.name, result, name);
+    WriteFile(path, std::string(png.begin(), png.end()));
+    written.push_back(path);
+  }
+  if (!reference.is_null()) {
+    const std::string plot = reference.value("plot", std::string());
+    const auto path = options.out_dir / ((SafeName(plot) ? plot : "plot") + "_vs_paper.png");
+    const std::vector<uint8_t> png = RenderReferencePlotPng(info.name, result, reference);
     WriteFile(path, std::string(png.begin(), png.end()));
     written.push_back(path);
   }

@@ -104,9 +104,15 @@ constexpr FieldName kFieldNames[] = {
     {"unbalance", "unbalance"},
     {"eccentricity", "eccentricity_mm"},
     {"phase", "phase_deg"},
+    {"loads", "loads"},
+    {"force", "force_N"},
     {"x", "x"},
     {"y", "y"},
     {"z", "z"},
+    // DiagnosisSpec (the diagnose route): the kinematic frequencies come from the speeds.
+    {"frequencies", "speed_rpm"},
+    {"band", "band_hz"},
+    {"slip_band", "slip_band_percent"},
 };
 
 // The error code of a refusal, by the engine name it starts with: an empty envelope band has its

@@ -24,10 +24,10 @@ const engine::TransientSpec& EngineDefaults() {
 }
 // Wall-time ceiling of one transient job, in s: a 60 s simulation at tight tolerances fits.
 constexpr double kMaxWallTimeS = 1800;
-// The paper's bearings sit at the Ø80 seat centres, 115 mm from each shaft end (Table 4).
-constexpr double kPaperSeatFromEndMm = 115;
 // Fewest samples a spectrum with a meaningful peak search has.
 constexpr double kMinSamples = 16;
+// Static loads per request: a rig has a few load stations; the bound keeps requests small.
+constexpr int kMaxRotorLoads = 16;
 
 json Vector3Schema(const std::string& description, double default_value, double limit) {
   json component = {
@@ -85,33 +85,35 @@ json RotorSchema() {
 }
 
 json RotorBearingSchema() {
-  return {{"type", "object"},
+  return {
+      {"type", "object"},
+      {"properties",
+       {{"bearing", BearingFieldSchema()},
+        {"contact_model", ContactModelFieldSchema()},
+        {"position_mm",
+         {{"type", "number"},
+          {"minimum", -1e5},
+          {"maximum", 1e5},
+          {"description",
+           "bearing centre from the shaft start in mm (default 130 mm from each end, the paper's "
+           "seats)"}}},
+        {"defects", DefectsFieldSchema()},
+        {"damping_N_s_per_m",
+         Vector3Schema("viscous bearing damping c_b", engine::kDefaultBearingDamping, 1e9)},
+        {"housing",
+         {{"type", "object"},
+          {"default", json::object()},
+          {"description", "housing on a spring-damper support; mass_kg 0 = rigid"},
           {"properties",
-           {{"bearing", BearingFieldSchema()},
-            {"contact_model", ContactModelFieldSchema()},
-            {"position_mm",
-             {{"type", "number"},
-              {"minimum", -1e5},
-              {"maximum", 1e5},
-              {"description",
-               "bearing centre from the shaft start in mm (default 115 mm from each end)"}}},
-            {"defects", DefectsFieldSchema()},
-            {"damping_N_s_per_m",
-             Vector3Schema("viscous bearing damping c_b", engine::kDefaultBearingDamping, 1e9)},
-            {"housing",
-             {{"type", "object"},
-              {"default", json::object()},
-              {"description", "housing on a spring-damper support; mass_kg 0 = rigid"},
-              {"properties",
-               {{"mass_kg", {{"type", "number"}, {"minimum", 0}, {"maximum", 1e6}, {"default", 0}}},
-                {"stiffness_N_per_m", Vector3Schema("support stiffness K_S", 0, 1e13)},
-                {"damping_N_s_per_m", Vector3Schema("support damping C_S", 0, 1e9)}}}}},
-            {"row_stagger_deg", Range(NumberField(0, "row stagger in degrees"), -180, 180)},
-            {"roller0_angle_deg",
-             Range(NumberField(0, "angle of roller 0 at t = 0 in degrees"), -360, 360)},
-            {"mounting", MountingFieldSchema()},
-            {"speed_effects", SpeedEffectsFieldSchema()},
-            {"cage_slip", CageSlipFieldSchema()}}}};
+           {{"mass_kg", {{"type", "number"}, {"minimum", 0}, {"maximum", 1e6}, {"default", 0}}},
+            {"stiffness_N_per_m", Vector3Schema("support stiffness K_S", 0, 1e13)},
+            {"damping_N_s_per_m", Vector3Schema("support damping C_S", 0, 1e9)}}}}},
+        {"row_stagger_deg", Range(NumberField(0, "row stagger in degrees"), -180, 180)},
+        {"roller0_angle_deg",
+         Range(NumberField(0, "angle of roller 0 at t = 0 in degrees"), -360, 360)},
+        {"mounting", MountingFieldSchema()},
+        {"speed_effects", SpeedEffectsFieldSchema()},
+        {"cage_slip", CageSlipFieldSchema()}}}};
 }
 
 Eigen::Vector3d XyzFromJson(const json& v) {
@@ -127,6 +129,28 @@ json UnbalanceSchema() {
         {"eccentricity_mm", {{"type", "number"}, {"minimum", 0}, {"maximum", 1e3}, {"default", 0}}},
         {"phase_deg", {{"type", "number"}, {"minimum", -360}, {"maximum", 360}, {"default", 0}}},
         {"position_mm", {{"type", "number"}, {"minimum", -1e5}, {"maximum", 1e5}}}}}};
+}
+
+// Static external forces on the rotor (engine RotorLoad), each at an axial station.
+json LoadsSchema() {
+  const json load = {
+      {"type", "object"},
+      {"required", {"position_mm", "force_N"}},
+      {"properties",
+       {{"position_mm",
+         {{"type", "number"},
+          {"minimum", -1e5},
+          {"maximum", 1e5},
+          {"description", "axial station from the shaft start in mm"}}},
+        {"force_N",
+         Vector3Field("force on the rotor in N (y up: a weight is negative y)", kMaxLoadN)}}}};
+  return {{"type", "array"},
+          {"items", load},
+          {"maxItems", kMaxRotorLoads},
+          {"default", json::array()},
+          {"description",
+           "static external forces on the rotor beyond its weight (a loading device, a belt "
+           "pull, a part not modelled as a disc), fixed in space"}};
 }
 
 // The "defects" shorthand for bearings[0].defects.
@@ -146,7 +170,10 @@ json MoveDefectShorthand(json j) {
 void CompleteBearings(json* j) {
   double length_mm = 0;
   for (const auto& s : (*j)["rotor"]["segments"]) length_mm += s["length_mm"].get<double>();
-  const double seat = std::min(kPaperSeatFromEndMm, length_mm / 4);
+  // The paper's bearings sit at its Ø80 seat centres (engine PaperBearingPositions, 130 mm from
+  // each end); a shorter rotor gets them a quarter of its length from each end.
+  const double paper_seat_mm = units::MToMm(engine::PaperBearingPositions()[0]);
+  const double seat = std::min(paper_seat_mm, length_mm / 4);
   const double defaults[2] = {seat, length_mm - seat};
   for (int k = 0; k < 2; ++k) {
     json& b = (*j)["bearings"][k];
@@ -181,18 +208,24 @@ void CheckTransientLimits(const json& j) {
   }
 }
 
-// The rotor and the bearing order, refused before the job is queued.
+// The rotor, the bearing order and everything else the engine checks (supports, loads),
+// refused before the job is queued.
 void CheckRotor(const json& j) {
+  const engine::TransientSpec spec = TransientSpecFromJson(j);
   try {
-    const engine::TransientSpec spec = TransientSpecFromJson(j);
-    engine::CalcMassProperties(spec.rotor);
-    if (!(spec.bearings[0].position < spec.bearings[1].position)) {
-      throw ApiError(422, "model_refused",
-                     "bearings[1].position_mm must be greater than bearings[0].position_mm",
-                     "bearings[1].position_mm");
-    }
+    engine::CalcMassProperties(spec.rotor);  // names "segments[i]..." within the rotor
   } catch (const std::invalid_argument& e) {
     RethrowModelRefusal(e, "rotor");
+  }
+  if (!(spec.bearings[0].position < spec.bearings[1].position)) {
+    throw ApiError(422, "model_refused",
+                   "bearings[1].position_mm must be greater than bearings[0].position_mm",
+                   "bearings[1].position_mm");
+  }
+  try {
+    engine::ValidateTransientSpec(spec);  // names fields of the whole spec
+  } catch (const std::invalid_argument& e) {
+    RethrowModelRefusal(e, "");
   }
 }
 
@@ -233,6 +266,7 @@ json TransientSchema() {
         {"gravity_m_per_s2",
          Range(NumberField(engine::kStandardGravity, "gravity along -y in m/s²"), 0, 100)},
         {"unbalance", UnbalanceSchema()},
+        {"loads", LoadsSchema()},
         {"window", WindowFieldSchema()},
         {"wall_time_limit_s",
          Range(NumberField(600, "stop the job after this wall time in s"), 0, kMaxWallTimeS, true)},
@@ -287,6 +321,10 @@ engine::TransientSpec TransientSpecFromJson(const json& request) {
   spec.unbalance.phase = units::DegToRad(u["phase_deg"].get<double>());
   if (u.contains("position_mm"))
     spec.unbalance.position = units::MmToM(u["position_mm"].get<double>());
+  for (const auto& l : request["loads"]) {
+    spec.loads.push_back({.force = Vector3FromJson(l["force_N"], 1.0),
+                          .position = units::MmToM(l["position_mm"].get<double>())});
+  }
   return spec;
 }
 

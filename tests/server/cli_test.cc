@@ -43,6 +43,42 @@ TEST(ParseServeOptions, ReadAndWriteTimeoutsAreConfigurable) {
   EXPECT_THROW(ParseServeOptions({"--read-timeout", "0"}, FakeEnv({})), UsageError);
 }
 
+TEST(ParseServeOptions, ConnectionGateSettingsComeFromFlagsOrTheEnvironment) {
+  const ServerOptions defaults = ParseServeOptions({}, FakeEnv({}));
+  EXPECT_EQ(defaults.header_timeout, std::chrono::seconds(10));
+  EXPECT_EQ(defaults.body_timeout, std::chrono::seconds(10));
+  EXPECT_EQ(defaults.body_min_rate_kib, 64);
+  EXPECT_EQ(defaults.keep_alive_timeout, std::chrono::seconds(5));
+  EXPECT_EQ(defaults.max_connections, 0);
+  EXPECT_EQ(defaults.max_connections_per_address, 64);
+  const auto env = FakeEnv({{"SRBLAB_HEADER_TIMEOUT", "3"},
+                            {"SRBLAB_BODY_TIMEOUT", "4"},
+                            {"SRBLAB_BODY_MIN_RATE", "16"},
+                            {"SRBLAB_KEEP_ALIVE_TIMEOUT", "7"},
+                            {"SRBLAB_MAX_CONNECTIONS", "500"},
+                            {"SRBLAB_MAX_CONNECTIONS_PER_ADDRESS", "0"}});
+  const ServerOptions from_env = ParseServeOptions({}, env);
+  EXPECT_EQ(from_env.header_timeout, std::chrono::seconds(3));
+  EXPECT_EQ(from_env.body_timeout, std::chrono::seconds(4));
+  EXPECT_EQ(from_env.body_min_rate_kib, 16);
+  EXPECT_EQ(from_env.keep_alive_timeout, std::chrono::seconds(7));
+  EXPECT_EQ(from_env.max_connections, 500);
+  EXPECT_EQ(from_env.max_connections_per_address, 0);
+  const ServerOptions flags =
+      ParseServeOptions({"--header-timeout", "2", "--body-timeout=5", "--body-min-rate", "8",
+                         "--max-connections", "100", "--max-connections-per-address=6"},
+                        env);
+  EXPECT_EQ(flags.header_timeout, std::chrono::seconds(2));
+  EXPECT_EQ(flags.body_timeout, std::chrono::seconds(5));
+  EXPECT_EQ(flags.body_min_rate_kib, 8);
+  EXPECT_EQ(flags.keep_alive_timeout, std::chrono::seconds(7));  // env, no flag
+  EXPECT_EQ(flags.max_connections, 100);
+  EXPECT_EQ(flags.max_connections_per_address, 6);
+  EXPECT_THROW(ParseServeOptions({"--header-timeout", "0"}, FakeEnv({})), UsageError);
+  EXPECT_THROW(ParseServeOptions({"--body-min-rate", "0"}, FakeEnv({})), UsageError);
+  EXPECT_THROW(ParseServeOptions({}, FakeEnv({{"SRBLAB_MAX_CONNECTIONS", "-1"}})), UsageError);
+}
+
 TEST(ParseServeOptions, FlagsOverrideEnvironment) {
   const auto env = FakeEnv({{"SRBLAB_PORT", "9000"},
                             {"SRBLAB_HOST", "0.0.0.0"},
@@ -116,6 +152,15 @@ TEST(ParseRunOptions, NeedsAFileAndAnOutputDirectory) {
   EXPECT_THROW(ParseRunOptions({"a.json", "b.json", "--out", "x"}), UsageError);
 }
 
+TEST(ParseRunOptions, SetTakesNameEqualsValue) {
+  const RunOptions o = ParseRunOptions(
+      {"rec.wav", "--out", "out", "--set", "speed_rpm=1796", "--set=bearing.rows=1"});
+  EXPECT_EQ(o.fields, (std::multimap<std::string, std::string>{{"bearing.rows", "1"},
+                                                               {"speed_rpm", "1796"}}));
+  EXPECT_THROW(ParseRunOptions({"rec.wav", "--out", "out", "--set", "speed_rpm"}), UsageError);
+  EXPECT_THROW(ParseRunOptions({"rec.wav", "--out", "out", "--set", "=1"}), UsageError);
+}
+
 TEST(RunRequestFile, WritesResultCsvsAndPngs) {
   testing::TempDir dir;
   const auto request = dir.path() / "request.json";
@@ -159,6 +204,51 @@ TEST(RunRequestFile, BareBodyNeedsARoute) {
   ASSERT_EQ(files.size(), 1u);  // frequencies has neither plots nor tables
   std::ifstream in(files[0]);
   EXPECT_EQ(json::parse(in)["result"]["speed_rpm"], 900);
+}
+
+// A recorder file (tests/testdata/audio/, written by Python's wave module) as a diagnose request,
+// its other fields from --set as the HTTP route takes them from the query.
+TEST(RunRequestFile, AWavFileIsADiagnoseRequestWithTheSetFields) {
+  testing::TempDir dir;
+  const auto wav = dir.path() / "recorder.WAV";
+  std::filesystem::copy_file(std::string(SRBLAB_TESTDATA_DIR) + "/audio/pcm24_stereo.wav", wav);
+  RunOptions o;
+  o.request_file = wav;
+  o.out_dir = dir.path() / "out";
+  EXPECT_THROW(RunRequestFile(o, {}), UsageError);  // which route?
+  o.route = "diagnose";
+  o.fields = {{"speed_rpm", "1796"}, {"bearing.rows", "1"}, {"channel", "1"}};
+  const auto files = RunRequestFile(o, {});
+  std::ifstream in(files[0]);
+  const json doc = json::parse(in);
+  EXPECT_EQ(doc["request"]["sample_rate_hz"], 12000);  // the WAV header's
+  EXPECT_EQ(doc["request"]["speed_rpm"], 1796);
+  EXPECT_EQ(doc["request"]["bearing"]["rows"], 1);
+  EXPECT_EQ(doc["request"]["signal"].size(), 2400u);
+  EXPECT_TRUE(doc["result"]["diagnosis"].contains("verdict"));
+  EXPECT_TRUE(std::filesystem::exists(o.out_dir / "kurtogram.png"));
+}
+
+TEST(RunRequestFile, AMislabelledOrFieldedFileIsRefused) {
+  testing::TempDir dir;
+  const auto wav = dir.path() / "flac.wav";
+  std::filesystem::copy_file(std::string(SRBLAB_TESTDATA_DIR) + "/audio/mislabelled_flac.wav", wav);
+  RunOptions o;
+  o.request_file = wav;
+  o.out_dir = dir.path() / "out";
+  o.route = "diagnose";
+  try {
+    RunRequestFile(o, {});
+    ADD_FAILURE() << "a FLAC file named .wav was read";
+  } catch (const api::ApiError& e) {
+    EXPECT_EQ(e.code(), "media_type_mismatch");
+  }
+  const auto request = dir.path() / "request.json";
+  std::ofstream(request) << R"({"route": "frequencies", "request": {}})";
+  o.request_file = request;
+  o.route = "";
+  o.fields = {{"speed_rpm", "900"}};
+  EXPECT_THROW(RunRequestFile(o, {}), UsageError);  // --set is for signal files
 }
 
 TEST(RunRequestFile, RefusedRequestThrowsTheApiError) {
