@@ -294,26 +294,25 @@ TEST(DiagnoseSource, ASimulatedOuterRaceSpallIsAnOuterRaceFaultAtBpfo) {
   EXPECT_NEAR(d["faults"][0]["found_hz"].get<double>(), Bpfo22216(750), resolution);
 }
 
-// A stand-in for slip until the engine models it: the bearing simulated 2 % slower than the speed
-// the diagnosis is told puts every line 2 % under its kinematic value, as 2 % slip does to BPFO
-// (true slip leaves the shaft at speed and slows the cage; an outer race diagnosis reads neither).
-TEST(DiagnoseSource, ALineTwoPercentUnderBpfoIsFoundThereWithItsSlip) {
-  constexpr double kSlowdown = 0.98;
+// Cage slip (docs/MODEL.md §12) slows the cage, and with it the rate at which rollers pass an
+// outer race defect: BPFO = N f_c moves by the slip itself, the shaft stays at speed. The
+// diagnosis is told the shaft speed only (from the run) and must find the line where it moved.
+TEST(DiagnoseSource, AnOuterRaceSpallWithTwoPercentCageSlipIsFoundAtTheSlippedBpfo) {
+  constexpr double kSlip = 0.02;
   const StoredRun profile = RunOf(
       "force-profile",
-      {{"speed_rpm", 750 * kSlowdown}, {"defects", {kOuterSpall}}, {"include", json::array()}});
+      {{"defects", {kOuterSpall}}, {"cage_slip", {{"mean", kSlip}}}, {"include", json::array()}});
   const json r = Compute("diagnose", NormalizeRequest("diagnose",
                                                       {{"source", {{"run_id", "00000000aaaaaaaa"}}},
-                                                       {"speed_rpm", 750},
                                                        {"include", json::array()}},
                                                       LookupOf(profile)));
   const json& d = r["diagnosis"];
   ASSERT_EQ(d["verdict"], "outer_race") << d["summary"];
   const json& outer = d["faults"][0];
-  constexpr double kTolerance = 0.001;  // a tenth of the slip, a fifth of a bin at 114 Hz
-  EXPECT_NEAR(outer["found_hz"].get<double>(), kSlowdown * Bpfo22216(750),
+  constexpr double kTolerance = 0.001;  // a twentieth of the slip, a fifth of a bin at 114 Hz
+  EXPECT_NEAR(outer["found_hz"].get<double>(), (1 - kSlip) * Bpfo22216(750),
               kTolerance * Bpfo22216(750));
-  EXPECT_NEAR(outer["slip_percent"].get<double>(), 100 * (kSlowdown - 1), 100 * kTolerance);
+  EXPECT_NEAR(outer["slip_percent"].get<double>(), -100 * kSlip, 100 * kTolerance);
   EXPECT_NEAR(outer["kinematic_hz"].get<double>(), Bpfo22216(750), 1e-9);
 }
 
