@@ -22,8 +22,8 @@ BUILD_PACKAGES=(
 # (NodeSource's nodejs bundles npm and conflicts with Debian's npm package) keeps its own.
 NODE_PACKAGES=(nodejs npm)
 # The browser test's browser (tests/browser/pages_test.py drives it headless on loopback): for
-# tests only, never in the image.
-TEST_PACKAGES=(chromium)
+# tests only, never in the image. ccache: scripts/test.sh reuses the objects of earlier runs.
+TEST_PACKAGES=(chromium ccache)
 # Runtime libraries of the srblab binary; tests/deploy/runtime_deps_test.py checks that every
 # shared library `ldd srblab` lists belongs to one of these or to their dependencies.
 RUNTIME_PACKAGES=(

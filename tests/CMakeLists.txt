@@ -130,4 +130,7 @@ if(TARGET srblab AND Python3_FOUND AND NOT SRBLAB_SANITIZE)
 endif()
 
 # Every C++ source matches the project's .clang-format (clang-format-14, from install-deps.sh).
-add_test(NAME Style.ClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+# The sources are the same in every build type: once, not in sanitized builds.
+if(NOT SRBLAB_SANITIZE)
+  add_test(NAME Style.ClangFormat COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+endif()
