@@ -14,15 +14,34 @@ function(srblab_add_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+# The suites' own code (requests, closed forms, assertions) is compiled with less optimisation
+# than the code under test, which keeps its build type's flags: nlohmann::json's templates at -O3
+# cost a test file ~7 s of compile, at -O1 ~4.7 s, and sanitized at -O0 ~7 s instead of ~13 s
+# (gcc 12, measured on tests/api/model_cases_test.cc). The engine suite keeps -O1 when sanitized:
+# its scalar second methods loop over every roller and sample.
+function(srblab_test_optimisation name sanitized_level)
+  if(TARGET ${name})
+    if(SRBLAB_SANITIZE)
+      target_compile_options(${name} PRIVATE ${sanitized_level})
+    elseif(CMAKE_BUILD_TYPE STREQUAL "Release")
+      target_compile_options(${name} PRIVATE -O1)
+    endif()
+  endif()
+endfunction()
+
 srblab_add_test_suite(srblab_engine_tests engine srblab::engine)
 srblab_add_test_suite(srblab_render_tests render srblab::render PNG::PNG)
 srblab_add_test_suite(srblab_api_tests api srblab::api)
 target_include_directories(srblab_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+srblab_test_optimisation(srblab_engine_tests -O1)
+srblab_test_optimisation(srblab_render_tests -O1)
+srblab_test_optimisation(srblab_api_tests -O0)
 if(TARGET srblab::server)
   srblab_add_test_suite(srblab_server_tests server srblab::server PkgConfig::HTTPLIB
                         PkgConfig::LIBPQ)
   # The connection gate's framing and stream are private to server/ and tested directly.
   target_include_directories(srblab_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server)
+  srblab_test_optimisation(srblab_server_tests -O0)
   # Fault tests (SIGKILL, SIGTERM, startup errors) run the real binary as a child process.
   if(TARGET srblab)
     target_compile_definitions(srblab_server_tests PRIVATE SRBLAB_BINARY="$<TARGET_FILE:srblab>")
