@@ -70,6 +70,19 @@ json RequestBody(const Route& route) {
                "A measured signal: one value per line, or t,value columns (header allowed); "
                "the other fields of the request as query parameters"}}}};
         break;
+      case api::MediaType::kWav:
+      case api::MediaType::kFlac:
+        content[MediaTypeName(type)] = {
+            {"schema",
+             {{"type", "string"},
+              {"format", "binary"},
+              {"description",
+               std::string("A recorder file (") +
+                   (type == api::MediaType::kWav ? "WAV, also as audio/x-wav" : "FLAC") +
+                   "): PCM 8/16/24/32-bit or float, the sample rate from its header, the "
+                   "channel (0-based, default 0) and the other fields of the request as query "
+                   "parameters"}}}};
+        break;
     }
   }
   return {{"required", false}, {"content", content}};
@@ -164,6 +177,21 @@ json ComponentSchemas() {
         {"description", "The route's result fields, plus run_id, plots and data"},
         {"properties", {{"run_id", {{"type", "string"}}}, {"plots", links}, {"data", links}}},
         {"additionalProperties", true}}},
+      {"Comparison",
+       {{"type", "object"},
+        {"description",
+         "Overlaid spectra of runs and the differences of their labelled peaks "
+         "(arrays in peaks[] have one element per curve, null where a curve "
+         "lacks that peak; deltas are to curve 0)"},
+        {"properties",
+         {{"spectrum", {{"type", "string"}}},
+          {"bearing", {{"type", "integer"}}},
+          {"normalized", {{"type", "boolean"}}},
+          {"unit", {{"type", {"string", "null"}}}},
+          {"reference", {{"type", "string"}}},
+          {"curves", {{"type", "array"}, {"items", {{"type", "object"}}}}},
+          {"peaks", {{"type", "array"}, {"items", {{"type", "object"}}}}},
+          {"warnings", {{"type", "array"}, {"items", {{"type", "string"}}}}}}}}},
       {"Health",
        {{"type", "object"},
         {"properties", {{"status", {{"type", "string"}}}, {"version", {{"type", "string"}}}}}}}};

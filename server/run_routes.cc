@@ -5,13 +5,17 @@
 // used, so that an evicted run answers 410 on every replica.
 #include "run_routes.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "http_util.h"
+#include "pages/page.h"
+#include "pages/page_routes.h"
 #include "plot_png.h"
 #include "server_timing.h"
+#include "srblab/api/compare.h"
 #include "srblab/server/run_store.h"
 
 namespace srblab::server {
@@ -161,6 +165,36 @@ void SetPinned(ServerContext& ctx, const httplib::Request& req, httplib::Respons
   SendJson(res, 200, RunJson(*run, false));
 }
 
+// A run's page. A done run's page is kept like its JSON: it depends only on the run, whether it
+// is pinned, the address the client used (its curl line) and whether the server has a token.
+void SendRunPage(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
+                 const std::string& id, const RunState& state) {
+  const PageContext page = PageContextOf(ctx, req);
+  const std::string key =
+      "page:" + id + (state.pinned ? ":pinned:" : ":") + page.base_url + (page.auth ? ":auth" : "");
+  if (state.status == RunStatus::kDone) {
+    if (auto body = ctx.responses.Get(key)) return SendPage(res, 200, *body);
+  }
+  auto run = ctx.service.Get(id);
+  if (!run) throw ctx.service.MissingRun(id);
+  auto body = std::make_shared<const std::string>(RunPageHtml(RunJson(*run, false), page));
+  SendPage(res, 200, *body);
+  if (run->status == RunStatus::kDone) ctx.responses.Put(key, std::move(body));
+}
+
+// A done run of the store for a request that reads another run (diagnose's source).
+api::StoredRun DoneRun(RunService& service, const std::string& id) {
+  std::optional<RunRecord> run = service.Get(id);
+  if (!run) throw service.MissingRun(id);
+  if (run->status != RunStatus::kDone || !run->result) {
+    throw api::ApiError(409, "run_not_done",
+                        "run " + id + " is " + RunStatusName(run->status) +
+                            "; only a done run's result can be read",
+                        "id");
+  }
+  return {std::move(run->route), std::move(run->request), std::move(*run->result)};
+}
+
 }  // namespace
 
 void Compute(ServerContext& ctx, const Route& route, const httplib::Request& req,
@@ -169,7 +203,8 @@ void Compute(ServerContext& ctx, const Route& route, const httplib::Request& req
   std::optional<StageTimer> stage(Stage::kParse);
   const json body = ParseRequestBody(route.accepts, req);
   stage.emplace(Stage::kValidate);
-  const json normalized = api::NormalizeRequest(info.name, body);
+  const json normalized = api::NormalizeRequest(
+      info.name, body, [&ctx](const std::string& id) { return DoneRun(ctx.service, id); });
   const bool want_png = AcceptsPng(req);
   if (want_png && info.main_plot.empty()) {
     throw api::ApiError(406, "not_acceptable",
@@ -192,11 +227,15 @@ void ListRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
   constexpr int kMaxOffset = 1000000000;
   const int limit = IntParam(req, "limit", kDefaultListLimit, 1, kMaxListLimit);
   const int offset = IntParam(req, "offset", 0, 0, kMaxOffset);
-  json runs = json::array();
-  for (const RunRecord& run : ctx.service.store().List(limit, offset)) {
-    runs.push_back(RunSummaryJson(run));
-  }
+  const bool page = RequestedFormat(req, false) == Format::kHtml;
+  res.set_header("Vary", "Accept");
+  const std::vector<RunRecord> stored = ctx.service.store().List(limit, offset);
   const int64_t total = ctx.service.store().Count();
+  if (page) {
+    return SendPage(res, 200, RunListHtml(stored, total, limit, offset, PageContextOf(ctx, req)));
+  }
+  json runs = json::array();
+  for (const RunRecord& run : stored) runs.push_back(RunSummaryJson(run));
   json next = nullptr;
   if (offset + limit < total) {
     next = "/v1/runs?limit=" + std::to_string(limit) + "&offset=" + std::to_string(offset + limit);
@@ -209,8 +248,16 @@ void ListRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
 void GetRun(ServerContext& ctx, const Route&, const httplib::Request& req, httplib::Response& res) {
   const std::string id = ValidRunId(req.matches[1].str());
   const bool full = BoolParam(req, "full");
+  const bool page = RequestedFormat(req, false) == Format::kHtml;
+  res.set_header("Vary", "Accept");
   const std::optional<RunState> state = ctx.service.State(id);
+  if (!state && page) {
+    const api::ApiError missing = ctx.service.MissingRun(id);
+    return SendErrorPage(res, missing.code(), missing.status(), missing.what(),
+                         !ctx.options.token.empty());
+  }
   if (!state) throw ctx.service.MissingRun(id);
+  if (page) return SendRunPage(ctx, req, res, id, *state);
   const auto cache_key = [&](bool pinned) {
     return std::string(full ? "run-full:" : "run:") + id + (pinned ? ":pinned" : "");
   };
@@ -283,6 +330,12 @@ ExampleValues ComputeExampleValues() {
       const std::vector<std::string> tables =
           api::DataNames(info.name, api::Compute(info.name, normalized));
       if (!tables.empty()) v.table = tables.front();
+    }
+    if (instant && api::HasComparableSpectra(info.name) &&
+        std::count(v.spectrum_runs.begin(), v.spectrum_runs.end(), ',') < 1) {
+      const std::string id =
+          api::RunId(info.name, api::NormalizeRequest(info.name, info.example_request));
+      v.spectrum_runs += (v.spectrum_runs.empty() ? "" : ",") + id;
     }
     if (v.job_id.empty() && info.kind == api::RouteKind::kJob) {
       v.job_id = api::RunId(info.name, api::NormalizeRequest(info.name, info.example_request));
