@@ -19,16 +19,19 @@ namespace srblab::engine::internal {
 struct DefectContactSite {
   RollerContact contact;  // the contact whose law the defect changes
   double counter_radius;  // radius of the body rolling over the defect, in m
-  // The healthy curvatures of that contact and the one the defect surface replaces by −1/R_D
-  // (ρ_Bx of a race; ρ_Ax would be that of a roller).
+  // The healthy curvatures of that contact and the one the defect surface replaces by
+  // kept_curvature − 1/R_D: ρ_Bx of a race, which the paper's construction replaces by −1/R_D
+  // (kept 0); ρ_Ax of a roller, which keeps its own 2/d_r (docs/MODEL.md §5).
   ContactCurvatures curvatures;
   double ContactCurvatures::*defected_curvature;
+  double kept_curvature = 0;
 };
 
 // Where a defect lies on a bearing.
 struct DefectSite {
   double surface_radius;  // rolling radius of the defected surface: s = radius · angle, in m
   std::vector<DefectContactSite> contacts;
+  double spin_ratio = 0;  // DefectGeometry::spin_ratio
 };
 
 // Roller i of row `row` sits at β = 2πi/N + pose.cage_angle + row_offset (docs/MODEL.md §3).
