@@ -88,7 +88,9 @@ void BM_DiagnoseRouteCwru130(benchmark::State& state) {
                            {"rollers_per_row", 9},
                            {"roller_diameter_mm", 7.94},
                            {"pitch_diameter_mm", 39.04},
-                           {"contact_angle_deg", 0}}}};
+                           {"contact_angle_deg", 0}}},
+                         // Both spectra inline: the response a plotting client asks for.
+                         {"include", {"spectrum", "envelope_spectrum"}}};
   const std::string text = body.dump();
   std::size_t bytes = 0;
   for (auto _ : state) {

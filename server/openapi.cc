@@ -174,7 +174,10 @@ json ComponentSchemas() {
           {"next", {{"type", {"string", "null"}}}}}}}},
       {"ComputeResult",
        {{"type", "object"},
-        {"description", "The route's result fields, plus run_id, plots and data"},
+        {"description",
+         "The route's result fields (the summary, peaks and warnings; big arrays only when the "
+         "request's include names them, or include is [\"all\"]), plus run_id, and the URLs of "
+         "every plot (plots) and CSV table (data)"},
         {"properties", {{"run_id", {{"type", "string"}}}, {"plots", links}, {"data", links}}},
         {"additionalProperties", true}}},
       {"Comparison",

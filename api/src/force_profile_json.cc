@@ -112,8 +112,7 @@ json ForceProfileSchema() {
       {"speed_effects", SpeedEffectsFieldSchema()},
       {"cage_slip", CageSlipFieldSchema()},
       {"peaks", PeaksSchema()},
-      {"include",
-       IncludeFieldSchema(ForceProfileTrimmable(), {"force", "spectrum", "envelope_spectrum"})}};
+      {"include", IncludeFieldSchema(ForceProfileTrimmable())}};
   props.update(SpeedFieldsSchema());
   return {{"type", "object"}, {"properties", props}};
 }

@@ -86,7 +86,7 @@ json DiagnoseSchema() {
       {"prewhitening", PrewhiteningFieldSchema()},
       {"max_peaks",
        {{"type", "integer"}, {"minimum", 1}, {"maximum", 100}, {"default", kDefaultMaxPeaks}}},
-      {"include", IncludeFieldSchema(kTrimmable, {"spectrum", "envelope_spectrum"})}};
+      {"include", IncludeFieldSchema(kTrimmable)}};
   props["window"]["default"] = engine::ToString(engine::Window::kHann);
   props["window"]["description"] = "spectral window (Hann suits measured, non-periodic records)";
   props.update(SpeedFieldsSchema());

@@ -91,8 +91,6 @@ json SweepsSchema() {
   json base = ForceProfileSchema();
   base["default"] = {{"defects", {{{"race", "outer"}}}}};
   base["description"] = "a force-profile request (default: the paper's outer race defect)";
-  // Each case keeps only its spectrum; the case arrays are not part of a sweep's result.
-  base["properties"]["include"]["default"] = json::array();
   return {{"type", "object"},
           {"properties",
            {{"base", base},
@@ -111,7 +109,7 @@ json SweepsSchema() {
                   {"maxItems", Limits::kMaxSweepValues},
                   {"default", {0.05, 0.10, 0.15}}}}}},
               {"default", json::object()}}},
-            {"include", IncludeFieldSchema(kTrimmable, {"spectra"})}}}};
+            {"include", IncludeFieldSchema(kTrimmable)}}}};
 }
 
 json CompleteSweeps(json j) {

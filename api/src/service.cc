@@ -92,13 +92,16 @@ std::string RpmLabel(const ResultView& speed_rpm) {
   return std::to_string(static_cast<int>(std::lround(speed_rpm.Number()))) + " rpm";
 }
 
-json IncludeFieldSchema(const std::vector<std::string>& trimmable,
-                        const std::vector<std::string>& defaults) {
+json IncludeFieldSchema(const std::vector<std::string>& trimmable) {
+  std::vector<std::string> names = trimmable;
+  names.push_back(kIncludeAll);
   return {{"type", "array"},
-          {"items", {{"type", "string"}, {"enum", trimmable}}},
-          {"maxItems", trimmable.size()},
-          {"default", defaults},
-          {"description", "big result arrays to return inline (all stay downloadable as CSV)"}};
+          {"items", {{"type", "string"}, {"enum", names}}},
+          {"maxItems", names.size()},
+          {"default", json::array()},
+          {"description",
+           "big result arrays to return inline, or \"all\" for every one the route computes; "
+           "by default none (all stay downloadable as CSV)"}};
 }
 
 }  // namespace internal
@@ -170,8 +173,10 @@ json Compute(const std::string& route, const json& normalized, const JobControl&
 json TrimResult(const std::string& route, const json& result, const json& normalized) {
   const internal::RouteImpl& impl = internal::FindRouteImpl(route);
   const json include = normalized.value("include", json::array());
+  bool all = false;
+  for (const auto& i : include) all = all || i == internal::kIncludeAll;
   auto dropped = [&](const std::string& key) {
-    bool trimmable = false, wanted = false;
+    bool trimmable = false, wanted = all;
     for (const auto& name : impl.trimmable) trimmable = trimmable || name == key;
     for (const auto& i : include) wanted = wanted || i == key;
     return trimmable && !wanted;

@@ -270,7 +270,7 @@ json TransientSchema() {
         {"window", WindowFieldSchema()},
         {"wall_time_limit_s",
          Range(NumberField(600, "stop the job after this wall time in s"), 0, kMaxWallTimeS, true)},
-        {"include", IncludeFieldSchema(TransientTrimmable(), {"spectra"})}}}};
+        {"include", IncludeFieldSchema(TransientTrimmable())}}}};
 }
 
 json CompleteTransient(json j) {

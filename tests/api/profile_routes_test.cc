@@ -51,15 +51,32 @@ TEST(ForceProfileRoute, OuterDefectPeaksAtBpfoWithFullArraysAndDownloads) {
   EXPECT_NO_THROW(BuildPlot("force-profile", r, "spectrum"));
 }
 
-TEST(ForceProfileRoute, IncludeTrimsTheBigArraysOnly) {
-  const json body = {{"duration_s", 0.1}, {"include", json::array()}};
-  const json n = NormalizeRequest("force-profile", body);
+TEST(ForceProfileRoute, ByDefaultTheBigArraysAreTrimmedAndTheSummaryKept) {
+  const json n = NormalizeRequest("force-profile", {{"duration_s", 0.1}});
+  EXPECT_EQ(n["include"], json::array());
   const json r = Compute("force-profile", n);
   const json trimmed = TrimResult("force-profile", r, n);
-  EXPECT_FALSE(trimmed.contains("force"));
-  EXPECT_FALSE(trimmed.contains("spectrum"));
-  EXPECT_TRUE(trimmed.contains("peaks"));
-  EXPECT_TRUE(trimmed.contains("frequencies"));
+  for (const char* big : {"force", "spectrum", "envelope_spectrum", "roller_loads"}) {
+    EXPECT_FALSE(trimmed.contains(big)) << big;
+  }
+  for (const char* kept : {"peaks", "envelope_peaks", "frequencies", "warnings", "mean_force_N"}) {
+    EXPECT_TRUE(trimmed.contains(kept)) << kept;
+  }
+}
+
+TEST(ForceProfileRoute, IncludeAllReturnsEveryArrayComputedAndNamesAddTheirOwn) {
+  const json all = NormalizeRequest("force-profile", {{"duration_s", 0.1}, {"include", {"all"}}});
+  const json r = Compute("force-profile", all);
+  EXPECT_EQ(TrimResult("force-profile", r, all), r) << "all: nothing dropped";
+  EXPECT_FALSE(r.contains("roller_loads")) << "roller_loads is computed only when named";
+  const json named = NormalizeRequest("force-profile",
+                                      {{"duration_s", 0.1}, {"include", {"all", "roller_loads"}}});
+  EXPECT_TRUE(
+      TrimResult("force-profile", Compute("force-profile", named), named).contains("roller_loads"));
+  const json one = NormalizeRequest("force-profile", {{"duration_s", 0.1}, {"include", {"force"}}});
+  const json only_force = TrimResult("force-profile", r, one);
+  EXPECT_TRUE(only_force.contains("force"));
+  EXPECT_FALSE(only_force.contains("spectrum"));
 }
 
 TEST(ForceProfileRoute, LoadInsteadOfDisplacementIsSolvedOnce) {

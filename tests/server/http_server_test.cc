@@ -187,6 +187,27 @@ TEST_F(HttpServerTest, IncludeChoosesTheBigArraysReturnedInline) {
   auto none = Json(PostJson("/v1/force-profile", R"({"include": []})"));
   EXPECT_FALSE(none.contains("force"));
   EXPECT_TRUE(none["data"].contains("force")) << "still downloadable as CSV";
+  auto all = Json(PostJson("/v1/force-profile", R"({"include": ["all"]})"));
+  for (const char* big : {"force", "spectrum", "envelope_spectrum"}) {
+    EXPECT_TRUE(all.contains(big)) << big;
+  }
+}
+
+TEST_F(HttpServerTest, ByDefaultAResponseHoldsTheSummaryAndTheLinksNotTheArrays) {
+  auto r = PostJson("/v1/force-profile", R"({"duration_s": 0.5})");
+  ASSERT_TRUE(r);
+  // The arrays of 0.5 s at 20 kHz are ~1 MB of JSON; the summary and links are a few kB.
+  constexpr size_t kCompactBytes = 64 * 1024;
+  EXPECT_LT(r->body.size(), kCompactBytes);
+  auto j = Json(r);
+  for (const char* big : {"force", "spectrum", "envelope_spectrum"}) {
+    EXPECT_FALSE(j.contains(big)) << big;
+  }
+  EXPECT_FALSE(j["peaks"].empty());
+  EXPECT_TRUE(j.contains("warnings"));
+  EXPECT_TRUE(j["plots"].contains("spectrum"));
+  EXPECT_TRUE(j["data"].contains("force"));
+  EXPECT_TRUE(j["data"].contains("spectrum"));
 }
 
 TEST_F(HttpServerTest, AcceptImagePngReturnsTheMainPlot) {

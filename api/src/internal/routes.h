@@ -63,9 +63,12 @@ const RouteImpl& FindRouteImpl(const std::string& name);
 // per element. @throws ApiError 409 for a column that is not an array or of another length.
 std::string WriteCsv(const std::vector<std::string>& names, const std::vector<ResultView>& columns);
 
-// The "include" property every route with big arrays offers.
-nlohmann::json IncludeFieldSchema(const std::vector<std::string>& trimmable,
-                                  const std::vector<std::string>& defaults);
+// The "include" value asking for every big array a route computes without being asked by name.
+inline constexpr const char* kIncludeAll = "all";
+
+// The "include" property every route with big arrays offers: the trimmable names and "all",
+// by default empty, so that a response holds the summary and links, not megabytes of arrays.
+nlohmann::json IncludeFieldSchema(const std::vector<std::string>& trimmable);
 
 // "22216-EK, 750 rpm" style suffixes of figure titles.
 std::string RpmLabel(const ResultView& speed_rpm);
