@@ -27,7 +27,7 @@ target_compile_definitions(srblab_server PRIVATE SRBLAB_VERSION="${PROJECT_VERSI
 # api/ needs for the Figure type in its headers. PRIVATE: no server header exposes render.
 target_link_libraries(srblab_server
   PUBLIC srblab::api PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads
-  PRIVATE srblab::render PkgConfig::LIBPQ)
+  PRIVATE srblab::render PkgConfig::LIBPQ PkgConfig::BROTLIENC ZLIB::ZLIB)
 
 add_executable(srblab main.cc)
 target_link_libraries(srblab PRIVATE srblab::server)

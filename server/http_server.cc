@@ -22,6 +22,7 @@
 #include "connection_gate.h"
 #include "http_util.h"
 #include "pages/page.h"
+#include "response_compression.h"
 #include "route_table.h"
 #include "server_timing.h"
 #include "srblab/api/service.h"
@@ -335,7 +336,9 @@ class HttpServer::Impl {
       httplib::Server::Handler handler = [this, &route](const httplib::Request& req,
                                                         httplib::Response& res) {
         tls_request.route = route.pattern.c_str();
+        const std::string accept_encoding = TakeAcceptEncoding(req);
         route.handler(context_, route, req, res);
+        CompressResponse(accept_encoding, res);
       };
       const std::string regex = PatternRegex(route.pattern);
       switch (route.method) {
