@@ -1,6 +1,10 @@
 // JobPool: a mutex, a deque and two condition variables; see job_pool.h for the contract.
 #include "srblab/server/job_pool.h"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <memory>
 #include <stdexcept>
 
 namespace srblab::server {
@@ -25,6 +29,64 @@ bool JobPool::TrySubmit(Task task) {
   }
   work_cv_.notify_one();
   return true;
+}
+
+bool JobPool::TrySubmitToIdleWorker(Task task) {
+  {
+    std::lock_guard lock(mutex_);
+    const std::size_t free_workers = static_cast<std::size_t>(worker_count_) - running_;
+    if (stopping_ || queue_.size() >= free_workers) return false;
+    queue_.push_back(std::move(task));
+  }
+  work_cv_.notify_one();
+  return true;
+}
+
+namespace {
+
+// What the caller of ParallelFor and its helpers share. A helper may start after the caller has
+// returned: it then finds no index left and never touches `body`, which lived on the caller's
+// stack.
+struct ParallelWork {
+  const std::function<void(std::size_t)>* body = nullptr;
+  std::size_t n = 0;
+  std::atomic<std::size_t> next = 0;
+  std::mutex mutex;
+  std::condition_variable finished_cv;
+  std::size_t finished = 0;
+  std::exception_ptr error;
+
+  // Takes indices until none is left.
+  void Drain() {
+    for (std::size_t i = next++; i < n; i = next++) {
+      std::exception_ptr thrown;
+      try {
+        (*body)(i);
+      } catch (...) {
+        thrown = std::current_exception();
+      }
+      std::lock_guard lock(mutex);
+      if (thrown && !error) error = thrown;
+      if (++finished == n) finished_cv.notify_all();
+    }
+  }
+};
+
+}  // namespace
+
+void JobPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>& body) {
+  if (n == 0) return;
+  auto work = std::make_shared<ParallelWork>();
+  work->body = &body;
+  work->n = n;
+  const std::size_t helpers = std::min(n - 1, static_cast<std::size_t>(worker_count_ - 1));
+  for (std::size_t h = 0; h < helpers; ++h) {
+    if (!TrySubmitToIdleWorker({.run = [work] { work->Drain(); }, .discard = {}})) break;
+  }
+  work->Drain();
+  std::unique_lock lock(work->mutex);
+  work->finished_cv.wait(lock, [&] { return work->finished == n; });
+  if (work->error) std::rethrow_exception(work->error);
 }
 
 void JobPool::WorkerLoop() {

@@ -196,6 +196,9 @@ void RunService::RunJob(const std::string& route, const nlohmann::json& normaliz
       }
     };
     control.cancelled = [&] { return job->cancel.load(); };
+    control.parallel = [this](std::size_t n, const std::function<void(std::size_t)>& body) {
+      pool_.ParallelFor(n, body);
+    };
     try {
       nlohmann::json result = job_compute_(route, normalized, control);
       store_->Finish(id, RunStatus::kDone, result, std::nullopt);

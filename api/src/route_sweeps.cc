@@ -136,7 +136,10 @@ json ComputeSweeps(const json& request, const JobControl& control) {
   for (const auto& c : cases) specs.push_back(ForceProfileSpecFromJson(c));
   // The base's window and peak search, as each case's force-profile analysis would use them.
   const engine::ForceProfileAnalysisSpec base = ForceProfileAnalysisSpecFromJson(request["base"]);
-  const engine::SweepOptions options{.window = base.window, .peaks = base.peaks};
+  const engine::SweepOptions options{.window = base.window,
+                                     .peaks = base.peaks,
+                                     .keep_profiles = false,
+                                     .parallel = control.parallel};
   const engine::SweepResult sweep = engine::RunSweep(specs, options, [&](double fraction) {
     if (control.progress) control.progress(fraction);
     return !(control.cancelled && control.cancelled());

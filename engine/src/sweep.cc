@@ -1,6 +1,11 @@
 #include "srblab/engine/sweep.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -127,33 +132,87 @@ std::vector<ForceProfileSpec> MakeSweepCases(const ForceProfileSpec& base, Sweep
   return cases;
 }
 
+namespace {
+
+// The overall fraction of a sweep whose cases report their own fractions from any thread:
+// their sum over the case count, reported under a lock and only when it grew, so that the
+// caller sees one monotonic sequence.
+class SweepProgress {
+ public:
+  SweepProgress(std::size_t cases, const ProgressCallback& report)
+      : fractions_(cases, 0.0), report_(report) {}
+
+  // False once the callback asked to stop (then every later call is false too).
+  bool Update(std::size_t i, double fraction) {
+    std::lock_guard lock(mutex_);
+    if (stopped_) return false;
+    if (fraction <= fractions_[i]) return true;
+    sum_ += fraction - fractions_[i];
+    fractions_[i] = fraction;
+    const double overall = std::min(1.0, sum_ / static_cast<double>(fractions_.size()));
+    if (report_ && overall > reported_) {
+      reported_ = overall;
+      stopped_ = !report_(overall);
+    }
+    return !stopped_;
+  }
+
+  bool stopped() {
+    std::lock_guard lock(mutex_);
+    return stopped_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<double> fractions_;
+  double sum_ = 0, reported_ = 0;
+  bool stopped_ = false;
+  const ProgressCallback& report_;
+};
+
+ParallelFor Serially() {
+  return [](std::size_t n, const std::function<void(std::size_t)>& body) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+  };
+}
+
+}  // namespace
+
 SweepResult RunSweep(const std::vector<ForceProfileSpec>& cases, const SweepOptions& options,
                      const ProgressCallback& progress) {
-  SweepResult result;
-  const double n = static_cast<double>(cases.size());
-  for (size_t i = 0; i < cases.size(); ++i) {
-    ProgressCallback case_progress;
-    if (progress) {
-      case_progress = [&](double f) { return progress((i + f) / n); };
-    }
+  SweepProgress overall(cases.size(), progress);
+  std::vector<std::optional<SweepCaseResult>> done(cases.size());
+  std::vector<std::exception_ptr> errors(cases.size());
+  std::atomic<bool> cancelled = false;
+  const ParallelFor run = options.parallel ? options.parallel : Serially();
+  run(cases.size(), [&](std::size_t i) {
+    if (cancelled || overall.stopped()) return;
     const ForceProfileAnalysisSpec spec{
         .profile = cases[i], .window = options.window, .peaks = options.peaks, .envelope = {}};
-    ForceProfileAnalysis analysis;
     try {
-      analysis = AnalyzeForceProfile(spec, case_progress);
+      ForceProfileAnalysis analysis =
+          AnalyzeForceProfile(spec, [&](double f) { return overall.Update(i, f); });
+      if (analysis.profile.cancelled) {
+        cancelled = true;
+        return;
+      }
+      done[i] = MakeCaseResult(std::move(analysis), options.keep_profiles);
+      overall.Update(i, 1.0);  // a stop asked for now leaves only the cases not yet run
     } catch (const InvalidParameter& e) {
-      throw e.Within(IndexedName("cases", i));
+      errors[i] = std::make_exception_ptr(e.Within(IndexedName("cases", i)));
+      cancelled = true;  // the sweep fails: the other cases need not run
     }
-    if (analysis.profile.cancelled) {
-      result.cancelled = true;
-      return result;
-    }
-    result.cases.push_back(MakeCaseResult(std::move(analysis), options.keep_profiles));
-    if (progress && !progress((i + 1) / n)) {
-      result.cancelled = i + 1 < cases.size();
-      if (result.cancelled) return result;
-    }
+  });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
+  SweepResult result;
+  // The finished cases in order, up to the first that did not finish.
+  for (auto& c : done) {
+    if (!c) break;
+    result.cases.push_back(std::move(*c));
+  }
+  result.cancelled = result.cases.size() < cases.size();
   return result;
 }
 

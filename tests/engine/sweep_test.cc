@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <functional>
+#include <mutex>
 #include <numbers>
 #include <stdexcept>
+#include <thread>
 #include <variant>
 #include <vector>
 
@@ -101,6 +105,89 @@ TEST(Sweep, ReportsProgressAndCanBeCancelled) {
   });
   EXPECT_TRUE(r.cancelled);
   EXPECT_EQ(r.cases.size(), 1u);
+}
+
+// A ParallelFor on `threads` threads of its own, each taking the next index (the contract of
+// SweepOptions::parallel, without the server's pool).
+ParallelFor OnThreads(int threads) {
+  return [threads](std::size_t n, const std::function<void(std::size_t)>& body) {
+    std::atomic<std::size_t> next = 0;
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) {
+      pool.emplace_back([&] {
+        for (std::size_t i = next++; i < n; i = next++) body(i);
+      });
+    }
+    for (std::thread& t : pool) t.join();
+  };
+}
+
+SweepOptions Parallel(int threads) {
+  SweepOptions options;
+  options.parallel = OnThreads(threads);
+  return options;
+}
+
+std::vector<ForceProfileSpec> SevenDepths() {
+  ForceProfileSpec base = PapersOuterDefectCase();
+  base.duration = 0.2;
+  return MakeSweepCases(base, SweepParameter::kDefectDepth,
+                        {0.02e-3, 0.04e-3, 0.06e-3, 0.08e-3, 0.10e-3, 0.12e-3, 0.14e-3});
+}
+
+// The cases are independent computations: run at the same time they give the serial result
+// bit for bit, in the order of the input.
+TEST(Sweep, CasesRunInParallelGiveTheSerialResultExactly) {
+  const auto cases = SevenDepths();
+  const SweepResult serial = RunSweep(cases);
+  const SweepResult parallel = RunSweep(cases, Parallel(3));
+  ASSERT_EQ(parallel.cases.size(), serial.cases.size());
+  EXPECT_FALSE(parallel.cancelled);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const SweepCaseResult &a = serial.cases[i], &b = parallel.cases[i];
+    EXPECT_EQ(a.spectrum.amplitude, b.spectrum.amplitude) << i;
+    EXPECT_EQ(a.bpfo_amplitude, b.bpfo_amplitude) << i;
+    EXPECT_EQ(a.bpfi_amplitude, b.bpfi_amplitude) << i;
+    EXPECT_EQ(a.displacement, b.displacement) << i;
+    ASSERT_EQ(a.peaks.size(), b.peaks.size()) << i;
+    for (std::size_t k = 0; k < a.peaks.size(); ++k) {
+      EXPECT_EQ(a.peaks[k].frequency_hz, b.peaks[k].frequency_hz) << i << " peak " << k;
+      EXPECT_EQ(a.peaks[k].amplitude, b.peaks[k].amplitude) << i << " peak " << k;
+    }
+  }
+}
+
+// Cases report their own fractions from several threads; the sweep's fraction must still rise
+// monotonically to exactly 1, one call at a time.
+TEST(Sweep, ProgressStaysMonotonicWhenCasesRunInParallel) {
+  const auto cases = SevenDepths();
+  std::mutex mutex;
+  std::vector<double> seen;
+  std::atomic<int> inside = 0, overlapping = 0;
+  const SweepResult r = RunSweep(cases, Parallel(3), [&](double fraction) {
+    if (inside++ > 0) ++overlapping;
+    {
+      std::lock_guard lock(mutex);
+      seen.push_back(fraction);
+    }
+    --inside;
+    return true;
+  });
+  EXPECT_FALSE(r.cancelled);
+  EXPECT_EQ(overlapping, 0) << "progress called from two threads at once";
+  ASSERT_GT(seen.size(), cases.size());
+  for (std::size_t k = 1; k < seen.size(); ++k) EXPECT_GT(seen[k], seen[k - 1]) << k;
+  EXPECT_EQ(seen.back(), 1.0);
+}
+
+// A stop asked for while cases run in parallel: the sweep ends cancelled with the finished
+// cases of the beginning, in order.
+TEST(Sweep, AParallelSweepCanBeCancelled) {
+  const auto cases = SevenDepths();
+  const SweepResult r =
+      RunSweep(cases, Parallel(2), [](double fraction) { return fraction < 0.4; });
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_LT(r.cases.size(), cases.size());
 }
 
 }  // namespace

@@ -6,7 +6,11 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <mutex>
+#include <set>
+#include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace srblab::server {
 namespace {
@@ -101,6 +105,56 @@ TEST(JobPool, WorkersRunInParallel) {
   ASSERT_TRUE(pool.TrySubmit({task, {}}));  // the second idle worker takes it: no queue needed
   ASSERT_TRUE(pool.WaitIdle(5s));
   EXPECT_EQ(peak, 2);
+}
+
+TEST(JobPoolParallelFor, RunsEveryIndexOnceAndAnIdleWorkerJoinsTheCaller) {
+  JobPool pool(2, 0);
+  std::vector<std::atomic<int>> runs(8);
+  std::mutex mutex;
+  std::set<std::thread::id> threads;
+  std::promise<void> both_running;
+  const std::shared_future<void> both = both_running.get_future().share();
+  std::atomic<int> entered = 0;
+  pool.ParallelFor(runs.size(), [&](std::size_t i) {
+    ++runs[i];
+    {
+      std::lock_guard lock(mutex);
+      threads.insert(std::this_thread::get_id());
+    }
+    // The first two indices wait (bounded) for each other: only two threads get both through
+    // at once, which shows the helper took part.
+    if (i < 2 && ++entered == 2) both_running.set_value();
+    if (i < 2) both.wait_for(5s);
+  });
+  for (const auto& r : runs) EXPECT_EQ(r, 1);
+  EXPECT_EQ(threads.size(), 2u) << "the caller and one idle worker";
+}
+
+TEST(JobPoolParallelFor, WithEveryWorkerBusyTheCallerRunsAllItselfWithoutTakingQueueRoom) {
+  JobPool pool(1, 0);
+  Gate gate;
+  std::atomic<int> ran = 0;
+  ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran)));
+  for (int i = 0; i < 500 && pool.running() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(pool.running(), 1u);
+  std::set<std::thread::id> threads;
+  pool.ParallelFor(5, [&](std::size_t) { threads.insert(std::this_thread::get_id()); });
+  EXPECT_EQ(threads, std::set<std::thread::id>{std::this_thread::get_id()});
+  EXPECT_EQ(pool.queued(), 0u);
+  gate.Release();
+  EXPECT_TRUE(pool.WaitIdle(5s));
+}
+
+TEST(JobPoolParallelFor, RethrowsWhatABodyThrewAfterEveryIndexRan) {
+  JobPool pool(2, 0);
+  std::atomic<int> ran = 0;
+  EXPECT_THROW(pool.ParallelFor(6,
+                                [&](std::size_t i) {
+                                  ++ran;
+                                  if (i == 3) throw std::runtime_error("case 3");
+                                }),
+               std::runtime_error);
+  EXPECT_EQ(ran, 6);
 }
 
 }  // namespace

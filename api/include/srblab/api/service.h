@@ -119,6 +119,11 @@ struct JobControl {
   // The result's big arrays of doubles packed (PackDoubles) where the route can: for a caller
   // that stores the result and answers with little of it (the server's instant routes).
   bool pack_arrays = false;
+  // Runs body(0) ... body(n - 1) each once, perhaps on several threads at once, and returns when
+  // all have: how a route with independent parts (a sweep's cases) spreads them over the
+  // caller's workers. Empty: one after the other on the calling thread.
+  std::function<void(std::size_t n, const std::function<void(std::size_t)>& body)> parallel =
+      nullptr;
 };
 
 // Packed arrays: a big array of doubles inside a result as a JSON binary value (subtype

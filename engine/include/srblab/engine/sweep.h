@@ -7,6 +7,8 @@
 // labelled peaks.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,10 +38,18 @@ std::vector<ForceProfileSpec> MakeSweepCases(const ForceProfileSpec& base, Sweep
                                              const std::vector<double>& values,
                                              int defect_index = 0);
 
+// Runs body(0) ... body(n - 1), each exactly once, possibly at the same time on several threads,
+// and returns when all have returned. The caller's thread may run some of them itself.
+using ParallelFor =
+    std::function<void(std::size_t n, const std::function<void(std::size_t)>& body)>;
+
 struct SweepOptions {
   Window window = Window::kRectangular;  // the paper's plain FFT
   PeakOptions peaks;
   bool keep_profiles = false;  // also return each case's force profile
+  // Where the cases run; empty: one after the other on the caller's thread. The cases are
+  // independent, so the result is the same bit for bit either way.
+  ParallelFor parallel = nullptr;
 };
 
 struct SweepCaseResult {
@@ -62,8 +72,9 @@ struct SweepResult {
   bool cancelled = false;              // then `cases` holds the finished ones
 };
 
-// Runs every case (force-profile analysis, peak table); progress reports the overall fraction.
-// @throws InvalidParameter from AnalyzeForceProfile, within "cases[i]".
+// Runs every case (force-profile analysis, peak table); progress reports the overall fraction,
+// never decreasing, from one thread at a time (whichever runs a case). @throws InvalidParameter
+// from AnalyzeForceProfile, within "cases[i]" (the lowest such i when cases run in parallel).
 SweepResult RunSweep(const std::vector<ForceProfileSpec>& cases, const SweepOptions& options = {},
                      const ProgressCallback& progress = {});
 

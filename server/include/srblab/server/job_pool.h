@@ -35,6 +35,13 @@ class JobPool {
   // Queues the task; false (and the task is dropped) when the queue is full or shutting down.
   bool TrySubmit(Task task);
 
+  // Runs body(0) ... body(n - 1) each once and returns when all have (rethrowing the first
+  // exception one threw). The calling thread, typically a worker running a job, takes indices in
+  // turn; up to workers() - 1 workers that are idle right now join it. Helpers never wait in the
+  // queue nor take its capacity, so jobs are neither delayed nor refused for them, and a caller
+  // that finds no idle worker runs everything itself (no waiting on a busy pool, no deadlock).
+  void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& body);
+
   // Stops accepting, discards waiting tasks, waits for running ones and joins the workers.
   // Idempotent.
   void Shutdown();
@@ -48,6 +55,8 @@ class JobPool {
 
  private:
   void WorkerLoop();
+  // Queues the task only if an idle worker will take it at once.
+  bool TrySubmitToIdleWorker(Task task);
 
   const int worker_count_;
   const std::size_t capacity_;
