@@ -22,7 +22,9 @@
 #include "connection_gate.h"
 #include "http_util.h"
 #include "pages/page.h"
+#include "response_compression.h"
 #include "route_table.h"
+#include "server_timing.h"
 #include "srblab/api/service.h"
 #include "srblab/server/metrics.h"
 #include "srblab/server/response_cache.h"
@@ -223,7 +225,8 @@ class HttpServer::Impl {
   explicit Impl(const ServerOptions& options)
       : options_(options),
         limits_(ResolveConnectionLimits(options)),
-        service_(OpenRunStore(options.store, options.data_dir, {.instance_name = options.instance}),
+        service_(TimeStoreCalls(OpenRunStore(options.store, options.data_dir,
+                                             {.instance_name = options.instance})),
                  WorkerCount(options), options.queue, options.job_compute, Retention(options)),
         table_(BuildRouteTable()),
         context_(options_, service_, responses_, metrics_, table_),
@@ -232,6 +235,12 @@ class HttpServer::Impl {
     ConfigureConnections();
     InstallAuth();
     http_.set_exception_handler(HandleException);
+    // Runs for every response httplib writes, after the handler or the error handlers.
+    http_.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
+      if (std::string timing = FinishRequestTiming(); !timing.empty()) {
+        res.set_header("Server-Timing", timing);
+      }
+    });
     http_.set_error_handler(httplib::Server::HandlerWithResponse(FillHttplibError));
     InstallLogger();
     RegisterRoutes();
@@ -266,7 +275,9 @@ class HttpServer::Impl {
           {{"Access-Control-Allow-Origin", options_.cors_origin},
            {"Vary", "Origin"},
            {"Access-Control-Expose-Headers",
-            "Location, Content-Location, Content-Disposition, Retry-After, X-Srblab-Run-Id"}});
+            "Location, Content-Location, Content-Disposition, Retry-After, X-Srblab-Run-Id"},
+           // Lets the allowed origin's scripts read Server-Timing (PerformanceServerTiming).
+           {"Timing-Allow-Origin", options_.cors_origin}});
     }
   }
 
@@ -276,6 +287,7 @@ class HttpServer::Impl {
     http_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
       tls_request.start = std::chrono::steady_clock::now();
       tls_request.started = true;
+      BeginRequestTiming();
       tls_request.route = "unmatched";
       if (options_.token.empty() || req.method == "OPTIONS" || table_.IsOpen(req.path)) {
         return httplib::Server::HandlerResponse::Unhandled;
@@ -324,7 +336,9 @@ class HttpServer::Impl {
       httplib::Server::Handler handler = [this, &route](const httplib::Request& req,
                                                         httplib::Response& res) {
         tls_request.route = route.pattern.c_str();
+        const std::string accept_encoding = TakeAcceptEncoding(req);
         route.handler(context_, route, req, res);
+        CompressResponse(accept_encoding, res);
       };
       const std::string regex = PatternRegex(route.pattern);
       switch (route.method) {

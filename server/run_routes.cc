@@ -14,6 +14,7 @@
 #include "pages/page.h"
 #include "pages/page_routes.h"
 #include "plot_png.h"
+#include "server_timing.h"
 #include "srblab/api/compare.h"
 #include "srblab/server/run_store.h"
 
@@ -73,6 +74,7 @@ json RunJson(const RunRecord& run, bool full) {
 }
 
 std::shared_ptr<const std::string> Dump(const json& body) {
+  StageTimer timer(Stage::kEncode);
   return std::make_shared<const std::string>(
       body.dump(-1, ' ', false, json::error_handler_t::replace));
 }
@@ -85,12 +87,18 @@ void SendBody(httplib::Response& res, int status, const std::string& body) {
 // A route whose results are not stored (cheap closed forms): computed and answered.
 void ComputeUnstored(const api::RouteInfo& info, const json& normalized, bool want_png,
                      httplib::Response& res) {
-  const json result = api::Compute(info.name, normalized);
+  api::ComputeTimes times;
+  api::JobControl control;
+  control.times = &times;
+  const json result = api::Compute(info.name, normalized, control);
+  AddComputeTimes(times);
   if (want_png) {
+    StageTimer timer(Stage::kRender);
     SendPng(res, RenderPlotPng(info.name, result, info.main_plot), info.name, "00000000",
             info.main_plot);
     return;
   }
+  StageTimer timer(Stage::kEncode);
   SendJson(res, 200, api::TrimResult(info.name, result, normalized));
 }
 
@@ -102,17 +110,22 @@ void ComputeInstant(ServerContext& ctx, const api::RouteInfo& info, const json& 
   const std::optional<RunState> state = ctx.service.State(id);
   const bool done = state && state->status == RunStatus::kDone;
   if (want_png) {
-    // A done run's plot needs neither its result decoded nor a recomputation.
-    if (!done) ctx.service.RunInstant(info, normalized, id);
-    SendPng(res, ctx.service.Plot(id, info.main_plot), info.name, id, info.main_plot);
+    // A done run's plot needs neither its result decoded nor a recomputation; a new one is
+    // drawn from the result in hand.
+    const std::vector<uint8_t> png =
+        done ? ctx.service.Plot(id, info.main_plot)
+             : ctx.service.RenderPlot(ctx.service.RunInstant(info, normalized, id), info.main_plot);
+    SendPng(res, png, info.name, id, info.main_plot);
     return;
   }
   const std::string cache_key = "instant:" + id;
   if (done) {
     if (auto body = ctx.responses.Get(cache_key)) return SendBody(res, 200, *body);
   }
-  const RunRecord run = ctx.service.RunInstant(info, normalized, id);
+  const RunRecord run = ctx.service.RunInstant(info, normalized, id, /*pack_arrays=*/true);
+  StageTimer timer(Stage::kEncode);
   json out = Trimmed(run);
+  api::UnpackArrays(out);  // the arrays `include` asked for
   if (!out.is_object()) out = json{{"result", out}};
   out["run_id"] = id;
   out["plots"] = Links(run, true);
@@ -187,16 +200,22 @@ api::StoredRun DoneRun(RunService& service, const std::string& id) {
 void Compute(ServerContext& ctx, const Route& route, const httplib::Request& req,
              httplib::Response& res) {
   const api::RouteInfo& info = *route.compute;
-  const json normalized =
-      api::NormalizeRequest(info.name, ParseRequestBody(route.accepts, req),
-                            [&ctx](const std::string& id) { return DoneRun(ctx.service, id); });
+  std::optional<StageTimer> stage(Stage::kParse);
+  const json body = ParseRequestBody(route.accepts, req);
+  stage.emplace(Stage::kValidate);
+  const json normalized = api::NormalizeRequest(
+      info.name, body, [&ctx](const std::string& id) { return DoneRun(ctx.service, id); });
   const bool want_png = AcceptsPng(req);
   if (want_png && info.main_plot.empty()) {
     throw api::ApiError(406, "not_acceptable",
                         "route " + info.name + " has no plot; ask for application/json", "");
   }
-  if (!info.stored) return ComputeUnstored(info, normalized, want_png, res);
+  if (!info.stored) {
+    stage.reset();
+    return ComputeUnstored(info, normalized, want_png, res);
+  }
   const std::string id = api::RunId(info.name, normalized);
+  stage.reset();
   if (info.kind == api::RouteKind::kInstant) {
     return ComputeInstant(ctx, info, normalized, id, want_png, res);
   }

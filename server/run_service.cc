@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "plot_png.h"
+#include "server_timing.h"
 
 namespace srblab::server {
 namespace {
@@ -93,7 +94,7 @@ void RunService::PollCancelFlags() {
 }
 
 RunRecord RunService::RunInstant(const api::RouteInfo& route, const nlohmann::json& normalized,
-                                 const std::string& id) {
+                                 const std::string& id, bool pack_arrays) {
   if (auto stored = store_->Get(id); stored && stored->status == RunStatus::kDone) {
     return *stored;
   }
@@ -101,7 +102,12 @@ RunRecord RunService::RunInstant(const api::RouteInfo& route, const nlohmann::js
   run.id = id;
   run.route = route.name;
   run.request = normalized;
-  run.result = api::Compute(route.name, normalized);
+  api::ComputeTimes times;
+  api::JobControl control;
+  control.times = &times;
+  control.pack_arrays = pack_arrays;
+  run.result = api::Compute(route.name, normalized, control);
+  AddComputeTimes(times);
   run.status = RunStatus::kDone;
   run.progress = 1;
   run.created_ms = run.updated_ms = NowMs();
@@ -190,6 +196,9 @@ void RunService::RunJob(const std::string& route, const nlohmann::json& normaliz
       }
     };
     control.cancelled = [&] { return job->cancel.load(); };
+    control.parallel = [this](std::size_t n, const std::function<void(std::size_t)>& body) {
+      pool_.ParallelFor(n, body);
+    };
     try {
       nlohmann::json result = job_compute_(route, normalized, control);
       store_->Finish(id, RunStatus::kDone, result, std::nullopt);
@@ -292,13 +301,22 @@ std::vector<uint8_t> RunService::Plot(const std::string& id, const std::string& 
   if (auto png = store_->GetPlot(id, name)) return *png;
   const std::optional<RunRecord> run = store_->Get(id, true);
   if (!run || !run->result) throw MissingRun(id);
-  if (!Contains(api::PlotNames(run->route, *run->result), name)) {
+  return RenderPlot(*run, name);
+}
+
+std::vector<uint8_t> RunService::RenderPlot(const RunRecord& run, const std::string& name) {
+  if (!Contains(api::PlotNames(run.route, *run.result), name)) {
     throw api::ApiError(404, "unknown_plot",
-                        "run " + id + " (" + run->route + ") has no plot '" + name + "'", "name");
+                        "run " + run.id + " (" + run.route + ") has no plot '" + name + "'",
+                        "name");
   }
-  std::vector<uint8_t> png = RenderPlotPng(run->route, *run->result, name);
-  store_->PutPlot(id, name, png);
-  ApplyRetention(id);
+  std::vector<uint8_t> png;
+  {
+    StageTimer timer(Stage::kRender);
+    png = RenderPlotPng(run.route, *run.result, name);
+  }
+  store_->PutPlot(run.id, name, png);
+  ApplyRetention(run.id);
   return png;
 }
 

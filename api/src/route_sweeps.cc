@@ -91,8 +91,6 @@ json SweepsSchema() {
   json base = ForceProfileSchema();
   base["default"] = {{"defects", {{{"race", "outer"}}}}};
   base["description"] = "a force-profile request (default: the paper's outer race defect)";
-  // Each case keeps only its spectrum; the case arrays are not part of a sweep's result.
-  base["properties"]["include"]["default"] = json::array();
   return {{"type", "object"},
           {"properties",
            {{"base", base},
@@ -111,7 +109,7 @@ json SweepsSchema() {
                   {"maxItems", Limits::kMaxSweepValues},
                   {"default", {0.05, 0.10, 0.15}}}}}},
               {"default", json::object()}}},
-            {"include", IncludeFieldSchema(kTrimmable, {"spectra"})}}}};
+            {"include", IncludeFieldSchema(kTrimmable)}}}};
 }
 
 json CompleteSweeps(json j) {
@@ -138,7 +136,10 @@ json ComputeSweeps(const json& request, const JobControl& control) {
   for (const auto& c : cases) specs.push_back(ForceProfileSpecFromJson(c));
   // The base's window and peak search, as each case's force-profile analysis would use them.
   const engine::ForceProfileAnalysisSpec base = ForceProfileAnalysisSpecFromJson(request["base"]);
-  const engine::SweepOptions options{.window = base.window, .peaks = base.peaks};
+  const engine::SweepOptions options{.window = base.window,
+                                     .peaks = base.peaks,
+                                     .keep_profiles = false,
+                                     .parallel = control.parallel};
   const engine::SweepResult sweep = engine::RunSweep(specs, options, [&](double fraction) {
     if (control.progress) control.progress(fraction);
     return !(control.cancelled && control.cancelled());

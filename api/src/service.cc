@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -91,13 +92,16 @@ std::string RpmLabel(const ResultView& speed_rpm) {
   return std::to_string(static_cast<int>(std::lround(speed_rpm.Number()))) + " rpm";
 }
 
-json IncludeFieldSchema(const std::vector<std::string>& trimmable,
-                        const std::vector<std::string>& defaults) {
+json IncludeFieldSchema(const std::vector<std::string>& trimmable) {
+  std::vector<std::string> names = trimmable;
+  names.push_back(kIncludeAll);
   return {{"type", "array"},
-          {"items", {{"type", "string"}, {"enum", trimmable}}},
-          {"maxItems", trimmable.size()},
-          {"default", defaults},
-          {"description", "big result arrays to return inline (all stay downloadable as CSV)"}};
+          {"items", {{"type", "string"}, {"enum", names}}},
+          {"maxItems", names.size()},
+          {"default", json::array()},
+          {"description",
+           "big result arrays to return inline, or \"all\" for every one the route computes; "
+           "by default none (all stay downloadable as CSV)"}};
 }
 
 }  // namespace internal
@@ -143,7 +147,20 @@ std::string RunId(const std::string& route, const json& normalized) {
 json Compute(const std::string& route, const json& normalized, const JobControl& control) {
   const internal::RouteImpl& impl = internal::FindRouteImpl(route);
   try {
-    return impl.compute(normalized, control);
+    if (!control.times) return impl.compute(normalized, control);
+    // The route reports the stages it can tell apart; the rest of the call is the engine's.
+    ComputeTimes route_times;
+    JobControl timed = control;
+    timed.times = &route_times;
+    const auto start = std::chrono::steady_clock::now();
+    json result = impl.compute(normalized, timed);
+    const double total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    control.times->spectra_s += route_times.spectra_s;
+    control.times->encode_s += route_times.encode_s;
+    control.times->compute_s +=
+        std::max(0.0, total_s - route_times.spectra_s - route_times.encode_s);
+    return result;
   } catch (const ApiError&) {
     throw;
   } catch (const Cancelled&) {
@@ -156,8 +173,10 @@ json Compute(const std::string& route, const json& normalized, const JobControl&
 json TrimResult(const std::string& route, const json& result, const json& normalized) {
   const internal::RouteImpl& impl = internal::FindRouteImpl(route);
   const json include = normalized.value("include", json::array());
+  bool all = false;
+  for (const auto& i : include) all = all || i == internal::kIncludeAll;
   auto dropped = [&](const std::string& key) {
-    bool trimmable = false, wanted = false;
+    bool trimmable = false, wanted = all;
     for (const auto& name : impl.trimmable) trimmable = trimmable || name == key;
     for (const auto& i : include) wanted = wanted || i == key;
     return trimmable && !wanted;

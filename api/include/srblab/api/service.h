@@ -11,8 +11,10 @@
 // Errors are ApiError (an HTTP status, a code, a message and the JSON path of the field).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -102,10 +104,40 @@ nlohmann::json NormalizeRequest(const std::string& route, const nlohmann::json& 
 // Run id: hex digest of the route and its normalized request (same request, same id).
 std::string RunId(const std::string& route, const nlohmann::json& normalized);
 
+// Where a Compute call's wall time went, in s, for the server's Server-Timing header. A route
+// that cannot tell its stages apart reports all of it as compute_s.
+struct ComputeTimes {
+  double compute_s = 0;  // the engine, but for its spectra
+  double spectra_s = 0;  // spectra, envelope spectra and peak searches inside the engine call
+  double encode_s = 0;   // the engine's result as JSON
+};
+
 struct JobControl {
   std::function<void(double)> progress;  // 0..1, called at least every 5 %
   std::function<bool()> cancelled;       // polled inside long loops
+  ComputeTimes* times = nullptr;         // if set, Compute adds its stage times here
+  // The result's big arrays of doubles packed (PackDoubles) where the route can: for a caller
+  // that stores the result and answers with little of it (the server's instant routes).
+  bool pack_arrays = false;
+  // Runs body(0) ... body(n - 1) each once, perhaps on several threads at once, and returns when
+  // all have: how a route with independent parts (a sweep's cases) spreads them over the
+  // caller's workers. Empty: one after the other on the calling thread.
+  std::function<void(std::size_t n, const std::function<void(std::size_t)>& body)> parallel =
+      nullptr;
 };
+
+// Packed arrays: a big array of doubles inside a result as a JSON binary value (subtype
+// kPackedDoubles) holding the doubles' bytes in this machine's order. Building, copying,
+// storing and freeing one is a copy of bytes instead of work per number (a 1 s force profile
+// holds 140 000 doubles). Clients never see one: UnpackArrays turns them back into arrays of
+// numbers, equal bit for bit to the arrays an unpacked result has.
+inline constexpr std::uint64_t kPackedDoubles = 0xf64;
+nlohmann::json PackDoubles(std::span<const double> values);
+bool IsPackedDoubles(const nlohmann::json& value);
+// The doubles of a packed value. @throws std::invalid_argument for any other value.
+std::vector<double> UnpackDoubles(const nlohmann::json& packed);
+// Every packed value in `value` (itself included) as the JSON array of numbers it packs.
+void UnpackArrays(nlohmann::json& value);
 
 // Runs a normalized request. @throws ApiError 422 when the model refuses, Cancelled on cancel.
 nlohmann::json Compute(const std::string& route, const nlohmann::json& normalized,
