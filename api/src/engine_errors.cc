@@ -97,6 +97,15 @@ constexpr FieldName kFieldNames[] = {
     {"frequencies", "speed_rpm"},
     {"band", "band_hz"},
     {"slip_band", "slip_band_percent"},
+    // SensorSpec (the signal route): the inline force profile and the structure.
+    {"force_profile", "force_profile"},
+    {"modes", "modes"},
+    {"frequency", "frequency_hz"},
+    {"damping_ratio", "damping_ratio"},
+    {"peak_gain", "peak_gain"},
+    {"frf", "frf"},
+    {"shaft_harmonics", "shaft_harmonics"},
+    {"snr_db", "snr_db"},
 };
 
 // The error code of a refusal, by the engine name it starts with: an empty envelope band has its

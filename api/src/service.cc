@@ -36,7 +36,7 @@ const std::vector<RouteImpl>& RouteTable() {
     std::vector<RouteImpl> routes = {MakeFrequenciesRoute(), MakeStiffnessRoute(),
                                      MakeEquilibriumRoute(), MakeForceProfileRoute(),
                                      MakeDiagnoseRoute(),    MakeSweepsRoute(),
-                                     MakeTransientRoute()};
+                                     MakeTransientRoute(),   MakeSignalRoute()};
     // Every compute request may be labelled; the label is checked by NormalizeRequest.
     for (RouteImpl& r : routes) r.info.request_schema["properties"]["label"] = LabelFieldSchema();
     return routes;

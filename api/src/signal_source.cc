@@ -16,7 +16,7 @@ namespace {
 constexpr std::size_t kMaxChannelLength = 64;
 constexpr std::size_t kMinRunIdLength = 8, kMaxRunIdLength = 128;
 
-const char* const kSourceRoutes = "force-profile, transient or diagnose";
+const char* const kSourceRoutes = "force-profile, transient, signal or diagnose";
 
 // One channel of a stored run: where its samples are and what they are.
 struct SourceChannel {
@@ -92,9 +92,20 @@ SourceChannel DiagnoseChannel(const StoredRun& run, const std::string& channel) 
           request["signal_unit"].String(), request["bearing"].json(), SpeedsOf(request)};
 }
 
+// A signal run's sensor record; its bearing and speeds are those of its inline force profile or
+// of the signal it was given.
+SourceChannel SensorChannel(const StoredRun& run, const std::string& channel) {
+  if (channel != "acceleration") UnknownChannel(run.route, channel, "acceleration");
+  const ResultView request(run.request, "request"), result(run.result, "result");
+  const ResultView input = request.Contains("force_profile") ? request["force_profile"] : request;
+  return {result["signal"]["acceleration_m_per_s2"], result["sample_rate_hz"].Number(), "m/s^2",
+          input["bearing"].json(), SpeedsOf(input)};
+}
+
 std::string DefaultChannel(const std::string& route) {
   if (route == "force-profile") return "force.y";
   if (route == "transient") return "bearings[0].acceleration.y";
+  if (route == "signal") return "acceleration";
   return "signal";
 }
 
@@ -104,6 +115,7 @@ SourceChannel ChannelOf(const StoredRun& run, const std::string& run_id,
     if (run.route == "force-profile") return ForceProfileChannel(run, channel);
     if (run.route == "transient") return TransientChannel(run, channel);
     if (run.route == "diagnose") return DiagnoseChannel(run, channel);
+    if (run.route == "signal") return SensorChannel(run, channel);
   } catch (const ApiError& e) {
     if (e.status() != 409) throw;
     throw ApiError(409, e.code(),
@@ -167,8 +179,9 @@ json SignalSourceSchema() {
           {"description",
            "diagnose a stored run's signal instead of sending one: a force-profile run "
            "(channels force.x, force.y, force.z), a transient run "
-           "(bearings[k].displacement|velocity|acceleration|force.x|y|z) or a diagnose run "
-           "(signal); it gives sample_rate_hz, signal_unit, and the bearing and speeds the "
+           "(bearings[k].displacement|velocity|acceleration|force.x|y|z), a signal run "
+           "(acceleration) or a diagnose run (signal); it gives sample_rate_hz, signal_unit, and "
+           "the bearing and speeds the "
            "request leaves out"},
           {"properties",
            {{"run_id",

@@ -55,6 +55,7 @@ RouteImpl MakeForceProfileRoute();
 RouteImpl MakeDiagnoseRoute();
 RouteImpl MakeSweepsRoute();
 RouteImpl MakeTransientRoute();
+RouteImpl MakeSignalRoute();
 
 const std::vector<RouteImpl>& RouteTable();
 const RouteImpl& FindRouteImpl(const std::string& name);

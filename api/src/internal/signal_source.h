@@ -6,6 +6,7 @@
 //   force-profile   force.x, force.y (default), force.z                         (N)
 //   transient       bearings[k].{displacement, velocity, acceleration, force}.{x, y, z}, k = 0, 1
 //                   (µm, mm/s, m/s², N; default bearings[0].acceleration.y)
+//   signal          acceleration (the housing sensor's record, m/s²)
 //   diagnose        signal (the record it diagnosed)
 // The source gives the signal, sample_rate_hz and signal_unit, and the bearing and speeds that
 // the request does not give itself.
