@@ -225,6 +225,28 @@ std::vector<Route> RunOutputRoutes() {
                                         "the table needs")},
                      {"410", kGone}},
        .example_params = {{"id", "{run}"}, {"name", "{table}"}}},
+      {.method = Method::kGet,
+       .pattern = "/v1/runs/{id}/audio/{name}.wav",
+       .label = "getAudio",
+       .handler = GetAudio,
+       .summary = "A signal of a done run as a WAV file, written by libsndfile (see the run's "
+                  "`audio`)",
+       .tag = "runs",
+       .parameters =
+           {kRunId, PathParam("name", "Signal name (see the run's `audio`)"),
+            QueryParam("encoding",
+                       "float: 32-bit float samples in the signal's unit; pcm_24: "
+                       "24-bit PCM, the peak at full scale (the file's comment says "
+                       "what full scale is)",
+                       {{"type", "string"}, {"enum", {"float", "pcm_24"}}, {"default", "float"}})},
+       .responses = {{"200", Ok("WAV file (mono, the run's sample rate)",
+                                {{"audio/wav",
+                                  {{"schema", {{"type", "string"}, {"format", "binary"}}}}}})},
+                     {"404", ErrorReply("The run has no such signal")},
+                     {"409", ErrorReply("The run is not done, or its sample rate is not a whole "
+                                        "number of Hz")},
+                     {"410", kGone}},
+       .example_params = {{"id", "{signal_run}"}, {"name", "signal"}}},
   };
 }
 
@@ -411,7 +433,8 @@ std::string ExampleValue(const json& value, const ExampleValues& examples) {
       {"{table}", &examples.table},
       {"{job}", &examples.job_id},
       {"{spectrum_runs}", &examples.spectrum_runs},
-      {"{bearing}", &examples.bearing}};
+      {"{bearing}", &examples.bearing},
+      {"{signal_run}", &examples.signal_run_id}};
   for (const auto& [token, replacement] : kTokens) {
     if (text == token) return *replacement;
   }

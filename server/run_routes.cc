@@ -67,6 +67,13 @@ json RunJson(const RunRecord& run, bool full) {
     j["result"] = full ? *run.result : Trimmed(run);
     j["plots"] = Links(run, true);
     j["data"] = Links(run, false);
+    const std::vector<std::string> audio = api::AudioNames(run.route, *run.result);
+    if (!audio.empty()) {
+      j["audio"] = json::object();
+      for (const std::string& name : audio) {
+        j["audio"][name] = RunUrl(run.id) + "/audio/" + name + ".wav";
+      }
+    }
   }
   if (run.error) j["error"] = *run.error;
   return j;
@@ -300,6 +307,25 @@ void GetTable(ServerContext& ctx, const Route&, const httplib::Request& req,
                  "attachment; filename=\"" + FileName(route, id, name, "csv") + "\"");
 }
 
+void GetAudio(ServerContext& ctx, const Route&, const httplib::Request& req,
+              httplib::Response& res) {
+  const std::string id = ValidRunId(req.matches[1].str());
+  const std::string name = ValidName(req.matches[2].str(), "audio");
+  const std::string encoding =
+      req.has_param("encoding") ? req.get_param_value("encoding") : "float";
+  if (encoding != "float" && encoding != "pcm_24") {
+    throw api::ApiError(400, "not_allowed",
+                        "encoding: '" + encoding.substr(0, 32) + "' is not float or pcm_24",
+                        "encoding");
+  }
+  std::string route;
+  std::string wav = ctx.service.Wav(
+      id, name, encoding == "float" ? api::WavEncoding::kFloat : api::WavEncoding::kPcm24, &route);
+  res.set_content(std::move(wav), "audio/wav");
+  res.set_header("Content-Disposition",
+                 "attachment; filename=\"" + FileName(route, id, name, "wav") + "\"");
+}
+
 ExampleValues ComputeExampleValues() {
   ExampleValues v;
   for (const api::RouteInfo& info : api::ComputeRoutes()) {
@@ -311,6 +337,10 @@ ExampleValues ComputeExampleValues() {
       const std::vector<std::string> tables =
           api::DataNames(info.name, api::Compute(info.name, normalized));
       if (!tables.empty()) v.table = tables.front();
+    }
+    if (v.signal_run_id.empty() && instant && !api::AudioNames(info.name, json::object()).empty()) {
+      v.signal_run_id =
+          api::RunId(info.name, api::NormalizeRequest(info.name, info.example_request));
     }
     if (instant && api::HasComparableSpectra(info.name) &&
         std::count(v.spectrum_runs.begin(), v.spectrum_runs.end(), ',') < 1) {

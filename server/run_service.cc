@@ -319,6 +319,20 @@ std::string RunService::Csv(const std::string& id, const std::string& name, std:
   return api::BuildCsv(run->route, *run->result, name);
 }
 
+std::string RunService::Wav(const std::string& id, const std::string& name,
+                            api::WavEncoding encoding, std::string* route) {
+  auto run = store_->Get(id, true);
+  if (!run) throw MissingRun(id);
+  if (run->status != RunStatus::kDone || !run->result) {
+    throw api::ApiError(
+        409, "run_not_done",
+        std::string("run is ") + RunStatusName(run->status) + "; audio exists once it is done",
+        "id");
+  }
+  if (route) *route = run->route;
+  return api::BuildWav(run->route, *run->result, name, encoding);
+}
+
 void RunService::Shutdown(std::chrono::milliseconds grace) {
   std::vector<std::pair<std::string, std::shared_ptr<ActiveJob>>> jobs;
   bool again = false;

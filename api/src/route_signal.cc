@@ -147,6 +147,10 @@ std::string PeaksTableCsv(const ResultView& result) {
   return PeaksCsv(result["peaks"], "amplitude_m_per_s2");
 }
 
+ResultView Acceleration(const ResultView& result) {
+  return result["signal"]["acceleration_m_per_s2"];
+}
+
 json ExampleRequest() {
   return {{"force_profile",
            {{"speed_rpm", 750},
@@ -184,6 +188,7 @@ RouteImpl MakeSignalRoute() {
               {"spectrum", SpectrumCsv},
               {"envelope_spectrum", EnvelopeSpectrumCsv},
               {"peaks", PeaksTableCsv}};
+  r.audio = {{"signal", Acceleration, "m/s^2"}};
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "internal/convert.h"
+#include "internal/figures.h"
 #include "internal/label_json.h"
 #include "internal/routes.h"
 #include "internal/schema.h"
@@ -242,6 +243,26 @@ std::string BuildCsv(const std::string& route, const json& result, const std::st
   const internal::RouteImpl& impl = internal::FindRouteImpl(route);
   const auto& table = FindOffered(impl.tables, OfferedTables(impl, result), name, "data");
   return ReadStored(result, name, table.build);
+}
+
+std::vector<std::string> AudioNames(const std::string& route, const json& /*result*/) {
+  std::vector<std::string> names;
+  for (const auto& a : internal::FindRouteImpl(route).audio) names.push_back(a.name);
+  return names;
+}
+
+std::string BuildWav(const std::string& route, const json& result, const std::string& name,
+                     WavEncoding encoding) {
+  const internal::RouteImpl& impl = internal::FindRouteImpl(route);
+  const auto& audio = FindOffered(impl.audio, AudioNames(route, result), name, "audio");
+  const auto [samples, rate] = ReadStored(result, name, [&](const internal::ResultView& r) {
+    return std::make_pair(internal::ToVector(audio.samples(r)), r["sample_rate_hz"].Number());
+  });
+  std::string comment = std::string("srblab ") + route + " " + name + ", unit " + audio.unit;
+  if (encoding == WavEncoding::kPcm24) {
+    comment += ", full scale " + std::to_string(WavFullScale(samples)) + " " + audio.unit;
+  }
+  return WriteWavSignal(samples, rate, encoding, comment);
 }
 
 json BearingCatalogJson() {

@@ -183,3 +183,49 @@ TEST(SignalPlots, OfferTheTimeTraceTheSpectrumAndTheEnvelopeSpectrum) {
 
 }  // namespace
 }  // namespace srblab::api
+
+namespace srblab::api {
+namespace {
+
+// The WAV download loads back through the project's own reader (ReadAudioSignal, the one that
+// takes a recorder's file): float as stored, to float rounding; 24-bit PCM as fractions of its
+// full scale (the record's peak), to half a step of 2⁻²³ plus the reader's rounding.
+TEST(SignalWav, RoundTripsThroughTheProjectsReaderInFloatAndPcm24) {
+  const StoredRun signal = RunOf("signal", SensorRequest(json::array({Spall("outer")})));
+  EXPECT_EQ(AudioNames("signal", signal.result), std::vector<std::string>{"signal"});
+  const std::vector<double> x = signal.result["signal"]["acceleration_m_per_s2"];
+  const AudioSignal f = ReadAudioSignal(
+      BuildWav("signal", signal.result, "signal", WavEncoding::kFloat), MediaType::kWav, 0);
+  EXPECT_EQ(f.encoding, "float");
+  EXPECT_EQ(f.sample_rate_hz, 20000);
+  EXPECT_EQ(f.channels, 1);
+  ASSERT_EQ(f.samples.size(), x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_EQ(f.samples[i], static_cast<double>(static_cast<float>(x[i]))) << i;
+  }
+  const AudioSignal p = ReadAudioSignal(
+      BuildWav("signal", signal.result, "signal", WavEncoding::kPcm24), MediaType::kWav, 0);
+  EXPECT_EQ(p.encoding, "pcm_24");
+  ASSERT_EQ(p.samples.size(), x.size());
+  const double full_scale = WavFullScale(x);
+  constexpr double kStep = 1.0 / (1 << 23);
+  double largest = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    ASSERT_NEAR(p.samples[i], x[i] / full_scale, kStep) << i;
+    largest = std::max(largest, std::abs(p.samples[i]));
+  }
+  EXPECT_NEAR(largest, 1, kStep);
+}
+
+TEST(SignalWav, RefusesARateThatIsNotAWholeNumberOfHz) {
+  try {
+    WriteWavSignal(std::vector<double>{0.1, 0.2}, 20000.5, WavEncoding::kFloat);
+    FAIL();
+  } catch (const ApiError& e) {
+    EXPECT_EQ(e.status(), 409);
+    EXPECT_EQ(e.field(), "sample_rate_hz");
+  }
+}
+
+}  // namespace
+}  // namespace srblab::api

@@ -28,6 +28,14 @@ struct TableBuilder {
   std::string requires_field = "";
 };
 
+// A signal a route's results offer as a WAV file: its samples and its unit, from a stored result
+// whose "sample_rate_hz" is the rate.
+struct AudioBuilder {
+  std::string name;
+  ResultView (*samples)(const ResultView& result);
+  const char* unit;
+};
+
 struct RouteImpl {
   RouteInfo info;
   // Before the schema: a request that names another stored run as its input gets it through
@@ -44,6 +52,7 @@ struct RouteImpl {
   // The first plot is the route's main plot (RouteInfo::main_plot).
   std::vector<PlotBuilder> plots;
   std::vector<TableBuilder> tables;
+  std::vector<AudioBuilder> audio;
   // Result fields that are big arrays, dropped from responses unless listed in "include".
   std::vector<std::string> trimmable;
 };

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -130,6 +131,23 @@ render::Figure BuildReferencePlot(const std::string& route, const nlohmann::json
                                   const nlohmann::json& reference);
 std::string BuildCsv(const std::string& route, const nlohmann::json& result,
                      const std::string& name);
+
+// Signals a stored result offers as WAV files (the signal route's "signal").
+std::vector<std::string> AudioNames(const std::string& route, const nlohmann::json& result);
+
+// A WAV file's samples: 32-bit float as stored (in the signal's unit), or 24-bit PCM scaled so
+// the largest |value| is full scale (WavFullScale; the file's comment says what full scale is).
+enum class WavEncoding { kFloat, kPcm24 };
+// The full scale of pcm_24: max |x|, 1 for an all-zero signal.
+double WavFullScale(std::span<const double> samples);
+// One channel at sample_rate_hz, written by libsndfile; comment goes into the file's INFO.
+// @throws ApiError 409 no_wav_sample_rate for a rate that is not a whole number of Hz.
+std::string WriteWavSignal(std::span<const double> samples, double sample_rate_hz,
+                           WavEncoding encoding, const std::string& comment = "");
+// The stored result's signal `name` as a WAV file. @throws ApiError 404 for a name the result
+// does not offer, 409 as WriteWavSignal or for a result that lacks it.
+std::string BuildWav(const std::string& route, const nlohmann::json& result,
+                     const std::string& name, WavEncoding encoding);
 
 // Bearing catalog in API units. @throws ApiError 404 for an unknown name.
 nlohmann::json BearingCatalogJson();

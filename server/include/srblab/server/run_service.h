@@ -91,6 +91,10 @@ class RunService {
                             std::string* route = nullptr);
   // @throws api::ApiError 404 (no such table, MissingRun), 409 (run not done), 410.
   std::string Csv(const std::string& id, const std::string& name, std::string* route = nullptr);
+  // A done run's signal as a WAV file. @throws api::ApiError as Csv, 409 (a rate that is not a
+  // whole number of Hz).
+  std::string Wav(const std::string& id, const std::string& name, api::WavEncoding encoding,
+                  std::string* route = nullptr);
 
   // Refuses new jobs, fails the queued ones, gives running jobs `grace` to finish, then
   // cancels them (recorded failed: "interrupted by server shutdown") and joins the workers.
