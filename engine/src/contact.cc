@@ -1,5 +1,6 @@
 #include "srblab/engine/contact.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -84,13 +85,58 @@ PointContact CalcPointContact(const ContactCurvatures& c, double e_eff, ContactM
   return p;
 }
 
-double CalcMaxContactPressure(const PointContact& p, double e_eff, double q) {
-  if (q <= 0) return 0;
+ContactEllipse CalcContactEllipse(const PointContact& p, double e_eff, double q) {
+  if (q <= 0) return {};
   const double r = 1.0 / p.curvature_sum;
   const double k = p.ellipticity;
-  const double a = std::cbrt(6 * k * k * p.elliptic_second * q * r / (std::numbers::pi * e_eff));
-  const double b = std::cbrt(6 * p.elliptic_second * q * r / (std::numbers::pi * k * e_eff));
-  return 3 * q / (2 * std::numbers::pi * a * b);
+  return {.semi_axis_along_roller =
+              std::cbrt(6 * k * k * p.elliptic_second * q * r / (std::numbers::pi * e_eff)),
+          .semi_axis_rolling =
+              std::cbrt(6 * p.elliptic_second * q * r / (std::numbers::pi * k * e_eff))};
+}
+
+double CalcMaxContactPressure(const PointContact& p, double e_eff, double q) {
+  if (q <= 0) return 0;
+  const ContactEllipse e = CalcContactEllipse(p, e_eff, q);
+  return 3 * q / (2 * std::numbers::pi * e.semi_axis_along_roller * e.semi_axis_rolling);
+}
+
+double CalcTruncationLoad(const PointContact& p, double e_eff, double roller_length) {
+  const double half = 0.5 * roller_length;
+  const double k = p.ellipticity;
+  return half * half * half * std::numbers::pi * e_eff * p.curvature_sum /
+         (6 * k * k * p.elliptic_second);
+}
+
+double CalcLineContactPressure(const PointContact& p, double e_eff, double q,
+                               double roller_length) {
+  if (q <= 0) return 0;
+  return std::sqrt(q * e_eff / (2 * std::numbers::pi * roller_length * p.radius_x));
+}
+
+double CalcRollerContactPressure(const PointContact& p, double e_eff, double q,
+                                 double roller_length) {
+  const double point = CalcMaxContactPressure(p, e_eff, q);
+  if (!(q > CalcTruncationLoad(p, e_eff, roller_length))) return point;
+  return std::max(point, CalcLineContactPressure(p, e_eff, q, roller_length));
+}
+
+double CalcStaticCapacityLoad(const ContactStiffness& s, double e_eff, double roller_length,
+                              double pressure_limit) {
+  // Per contact: below the truncation load Q_l the Hertz pressure C Q^(1/3) reaches the limit at
+  // Q_1 = Q (p_lim / p(Q))³; beyond Q_l the line contact's pressure must stay within it too, up
+  // to Q_line = p_lim² 2π l R_x / E'. The loads allowed are [0, min(Q_1, Q_l)] and
+  // (Q_l, min(Q_1, Q_line)].
+  auto capacity = [&](const PointContact& p) {
+    const double ratio = pressure_limit / CalcMaxContactPressure(p, e_eff, 1.0);
+    const double point = ratio * ratio * ratio;
+    const double truncation = CalcTruncationLoad(p, e_eff, roller_length);
+    if (point <= truncation) return point;
+    const double line =
+        pressure_limit * pressure_limit * 2 * std::numbers::pi * roller_length * p.radius_x / e_eff;
+    return std::max(truncation, std::min(point, line));
+  };
+  return std::min(capacity(s.inner), capacity(s.outer));
 }
 
 double SeriesStiffness(double k1, double k2) {
