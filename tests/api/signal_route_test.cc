@@ -49,9 +49,12 @@ json SensorRequest(const json& defects) {
           {"seed", 3}};
 }
 
-json DiagnosisOf(const StoredRun& signal) {
-  const json request = NormalizeRequest(
-      "diagnose", {{"source", {{"run_id", kRunId}}}, {"include", json::array()}}, LookupOf(signal));
+json DiagnosisOf(const StoredRun& signal, const std::string& prewhitening = "cepstral") {
+  const json request = NormalizeRequest("diagnose",
+                                        {{"source", {{"run_id", kRunId}}},
+                                         {"prewhitening", prewhitening},
+                                         {"include", json::array()}},
+                                        LookupOf(signal));
   EXPECT_EQ(request["source"]["channel"], "acceleration");
   EXPECT_EQ(request["signal"], signal.result["signal"]["acceleration_m_per_s2"]);
   return Compute("diagnose", request)["diagnosis"];
@@ -66,6 +69,7 @@ struct FaultCase {
   const char* race;
   const char* verdict;
   double (*kinematic_hz)(const engine::CharacteristicFrequencies&);
+  const char* prewhitening;
 };
 
 class SimulatedFault : public ::testing::TestWithParam<FaultCase> {};
@@ -73,7 +77,7 @@ class SimulatedFault : public ::testing::TestWithParam<FaultCase> {};
 TEST_P(SimulatedFault, IsDiagnosedFromTheSensorSignalByRunIdAtItsKinematicLine) {
   const FaultCase& c = GetParam();
   const StoredRun signal = RunOf("signal", SensorRequest(json::array({Spall(c.race)})));
-  const json d = DiagnosisOf(signal);
+  const json d = DiagnosisOf(signal, c.prewhitening);
   ASSERT_EQ(d["verdict"], c.verdict) << d["summary"];
   // No slip simulated: the found line is the kinematic one within a bin of the 1 s record.
   constexpr double kOneBinHz = 1;
@@ -85,15 +89,47 @@ INSTANTIATE_TEST_SUITE_P(
     Races, SimulatedFault,
     ::testing::Values(
         FaultCase{"outer", "outer_race",
-                  [](const engine::CharacteristicFrequencies& f) { return f.bpfo_hz; }},
+                  [](const engine::CharacteristicFrequencies& f) { return f.bpfo_hz; }, "cepstral"},
         FaultCase{"inner", "inner_race",
-                  [](const engine::CharacteristicFrequencies& f) { return f.bpfi_hz; }}),
-    [](const auto& info) { return std::string(info.param.race); });
+                  [](const engine::CharacteristicFrequencies& f) { return f.bpfi_hz; }, "cepstral"},
+        FaultCase{"outer", "outer_race",
+                  [](const engine::CharacteristicFrequencies& f) { return f.bpfo_hz; },
+                  "autoregressive"},
+        FaultCase{"inner", "inner_race",
+                  [](const engine::CharacteristicFrequencies& f) { return f.bpfi_hz; },
+                  "autoregressive"},
+        // The cepstral prewhitening (diagnose's default) flattens the roller's comb of 2 × BSF
+        // lines on this record; the autoregressive one keeps it (docs/SIGNALS.md, "Limits").
+        FaultCase{"roller", "rolling_element",
+                  [](const engine::CharacteristicFrequencies& f) { return 2 * f.bsf_hz; },
+                  "autoregressive"}),
+    [](const auto& info) { return std::string(info.param.race) + "_" + info.param.prewhitening; });
 
 TEST(SignalRoute, AHealthyBearingIsDiagnosedHealthy) {
   const StoredRun signal = RunOf("signal", SensorRequest(json::array()));
+  for (const char* prewhitening : {"cepstral", "autoregressive"}) {
+    const json d = DiagnosisOf(signal, prewhitening);
+    EXPECT_EQ(d["verdict"], "healthy") << prewhitening << ": " << d["summary"];
+  }
+}
+
+// The force profile's cage slip (an Ornstein-Uhlenbeck walk about its mean, seeded) slows the
+// cage, so BPFO = Z · FTF moves down by the mean slip; the diagnosis finds it there.
+TEST(SignalRoute, CageSlipMovesTheOuterRaceLineAndItsSeedRepeatsTheRecord) {
+  constexpr double kMeanSlip = 0.02;
+  json body = SensorRequest(json::array({Spall("outer")}));
+  body["force_profile"]["cage_slip"] = {
+      {"mean", kMeanSlip}, {"spread", 0.002}, {"correlation_time_s", 0.1}, {"seed", 7}};
+  const StoredRun signal = RunOf("signal", body);
   const json d = DiagnosisOf(signal);
-  EXPECT_EQ(d["verdict"], "healthy") << d["summary"];
+  ASSERT_EQ(d["verdict"], "outer_race") << d["summary"];
+  const double bpfo = Kinematic22216(750).bpfo_hz;
+  // Two bins of the 1 s record: the walk's excursions (spread 0.2 %, 0.23 Hz) smear the line.
+  constexpr double kTwoBinsHz = 2;
+  EXPECT_NEAR(d["faults"][0]["found_hz"].get<double>(), (1 - kMeanSlip) * bpfo, kTwoBinsHz);
+  EXPECT_EQ(RunOf("signal", body).result["signal"], signal.result["signal"]);
+  body["force_profile"]["cage_slip"]["seed"] = 8;
+  EXPECT_NE(RunOf("signal", body).result["signal"], signal.result["signal"]);
 }
 
 // The noise is what snr_db says, relative to the noiseless record of the same request.
