@@ -256,6 +256,12 @@ usage:
       request body with --route. A signal file takes the request's other fields from --set,
       as the HTTP route takes them from query parameters (--set speed_rpm=1796
       --set bearing.rows=1).
+  srblab run --dataset SPEC.json --out DIR
+  srblab run --dataset SPEC.json --shard I/N [--store sqlite|postgresql://...] [--data-dir D]
+      A POST /v1/datasets request: DIR/archive.tar (signals and manifest.csv), or, with
+      --shard, archive parts I, I+N, I+2N, ... written into the shared store, where the
+      server streams them in order (GET /v1/runs/{id}/archive.tar). Kubernetes:
+      --shard $JOB_COMPLETION_INDEX/N in an Indexed Job (docs/DEPLOY.md).
   srblab version
   srblab --help
 )";
@@ -341,6 +347,18 @@ RunOptions ParseRunOptions(const std::vector<std::string>& args) {
       o.out_dir = v;
     } else if (TakeValue(args, i, "--route", &v)) {
       o.route = v;
+    } else if (TakeValue(args, i, "--dataset", &v)) {
+      o.dataset = true;
+      o.request_file = v;
+    } else if (TakeValue(args, i, "--shard", &v)) {
+      const auto slash = v.find('/');
+      if (slash == std::string::npos) throw UsageError("--shard wants I/N, got '" + v + "'");
+      o.shard_count = ParseInt("--shard", v.substr(slash + 1), 1, 1000000);
+      o.shard_index = ParseInt("--shard", v.substr(0, slash), 0, o.shard_count - 1);
+    } else if (TakeValue(args, i, "--store", &v)) {
+      o.store = v;
+    } else if (TakeValue(args, i, "--data-dir", &v)) {
+      o.data_dir = v;
     } else if (TakeValue(args, i, "--set", &v)) {
       const auto eq = v.find('=');
       if (eq == std::string::npos || eq == 0) {
@@ -356,7 +374,8 @@ RunOptions ParseRunOptions(const std::vector<std::string>& args) {
     }
   }
   if (o.request_file.empty()) throw UsageError("run: which request file?");
-  if (o.out_dir.empty()) throw UsageError("run: --out DIR is required");
+  if (o.shard_count > 0 && !o.dataset) throw UsageError("run: --shard is for --dataset");
+  if (o.out_dir.empty() && o.shard_count == 0) throw UsageError("run: --out DIR is required");
   return o;
 }
 
@@ -466,7 +485,8 @@ int Main(int argc, char** argv) {
           std::fprintf(stderr, "srblab: %d %%\n", percent);
         }
       };
-      for (const auto& path : RunRequestFile(options, progress)) {
+      for (const auto& path :
+           options.dataset ? RunDataset(options, progress) : RunRequestFile(options, progress)) {
         std::printf("%s\n", path.string().c_str());
       }
       return 0;

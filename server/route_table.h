@@ -83,8 +83,9 @@ struct ExampleValues {
   std::string table;
   std::string job_id;
   std::string bearing;
-  std::string spectrum_runs;  // "id1,id2": the first two instant example runs with spectra
-  std::string signal_run_id;  // the first example run that offers a WAV signal
+  std::string spectrum_runs;   // "id1,id2": the first two instant example runs with spectra
+  std::string signal_run_id;   // the first example run that offers a WAV signal
+  std::string dataset_run_id;  // the datasets route's example run
 };
 
 // What handlers share: the server's state (the server owns it; handlers keep none).

@@ -226,6 +226,21 @@ std::vector<Route> RunOutputRoutes() {
                      {"410", kGone}},
        .example_params = {{"id", "{run}"}, {"name", "{table}"}}},
       {.method = Method::kGet,
+       .pattern = "/v1/runs/{id}/archive.tar",
+       .label = "getArchive",
+       .handler = GetArchive,
+       .summary = "A done datasets run's archive: tar of signals/NNNNNN.wav|csv and "
+                  "manifest.csv, streamed part by part",
+       .tag = "runs",
+       .parameters = {kRunId},
+       .responses = {{"200", Ok("POSIX tar (chunked)",
+                                {{"application/x-tar",
+                                  {{"schema", {{"type", "string"}, {"format", "binary"}}}}}})},
+                     {"404", ErrorReply("The run is not a datasets run")},
+                     {"409", ErrorReply("The run is not done")},
+                     {"410", kGone}},
+       .example_params = {{"id", "{dataset_run}"}}},
+      {.method = Method::kGet,
        .pattern = "/v1/runs/{id}/audio/{name}.wav",
        .label = "getAudio",
        .handler = GetAudio,
@@ -434,7 +449,8 @@ std::string ExampleValue(const json& value, const ExampleValues& examples) {
       {"{job}", &examples.job_id},
       {"{spectrum_runs}", &examples.spectrum_runs},
       {"{bearing}", &examples.bearing},
-      {"{signal_run}", &examples.signal_run_id}};
+      {"{signal_run}", &examples.signal_run_id},
+      {"{dataset_run}", &examples.dataset_run_id}};
   for (const auto& [token, replacement] : kTokens) {
     if (text == token) return *replacement;
   }

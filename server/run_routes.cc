@@ -67,6 +67,7 @@ json RunJson(const RunRecord& run, bool full) {
     j["result"] = full ? *run.result : Trimmed(run);
     j["plots"] = Links(run, true);
     j["data"] = Links(run, false);
+    if (run.route == "datasets") j["archive"] = RunUrl(run.id) + "/archive.tar";
     const std::vector<std::string> audio = api::AudioNames(run.route, *run.result);
     if (!audio.empty()) {
       j["audio"] = json::object();
@@ -307,6 +308,30 @@ void GetTable(ServerContext& ctx, const Route&, const httplib::Request& req,
                  "attachment; filename=\"" + FileName(route, id, name, "csv") + "\"");
 }
 
+void GetArchive(ServerContext& ctx, const Route&, const httplib::Request& req,
+                httplib::Response& res) {
+  const std::string id = ValidRunId(req.matches[1].str());
+  ArchiveSource source = ctx.service.Archive(id);
+  res.set_header("Content-Disposition",
+                 "attachment; filename=\"" + source.route + "-" + id.substr(0, 12) + ".tar\"");
+  // One part in memory at a time: a dataset's archive may be gigabytes.
+  auto next = std::make_shared<int>(0);
+  res.set_chunked_content_provider(
+      "application/x-tar", [source, next](std::size_t, httplib::DataSink& sink) {
+        if (*next >= source.parts) {
+          sink.done();
+          return true;
+        }
+        try {
+          const std::string bytes = source.part((*next)++);
+          return sink.write(bytes.data(), bytes.size());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "srblab: archive part %d: %s\n", *next - 1, e.what());
+          return false;  // the client sees a truncated transfer, not a wrong archive
+        }
+      });
+}
+
 void GetAudio(ServerContext& ctx, const Route&, const httplib::Request& req,
               httplib::Response& res) {
   const std::string id = ValidRunId(req.matches[1].str());
@@ -337,6 +362,10 @@ ExampleValues ComputeExampleValues() {
       const std::vector<std::string> tables =
           api::DataNames(info.name, api::Compute(info.name, normalized));
       if (!tables.empty()) v.table = tables.front();
+    }
+    if (info.name == "datasets") {
+      v.dataset_run_id =
+          api::RunId(info.name, api::NormalizeRequest(info.name, info.example_request));
     }
     if (v.signal_run_id.empty() && instant && !api::AudioNames(info.name, json::object()).empty()) {
       v.signal_run_id =

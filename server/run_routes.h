@@ -27,6 +27,8 @@ void UnpinRun(ServerContext& ctx, const Route& route, const httplib::Request& re
               httplib::Response& res);
 void GetPlot(ServerContext& ctx, const Route& route, const httplib::Request& req,
              httplib::Response& res);
+void GetArchive(ServerContext& ctx, const Route& route, const httplib::Request& req,
+                httplib::Response& res);
 void GetAudio(ServerContext& ctx, const Route& route, const httplib::Request& req,
               httplib::Response& res);
 void GetTable(ServerContext& ctx, const Route& route, const httplib::Request& req,

@@ -190,6 +190,10 @@ void RunService::RunJob(const std::string& route, const nlohmann::json& normaliz
       }
     };
     control.cancelled = [&] { return job->cancel.load(); };
+    control.store_part = [&](int part, const std::string& bytes) {
+      store_->PutPlot(id, api::DatasetPartName(part),
+                      std::vector<uint8_t>(bytes.begin(), bytes.end()));
+    };
     try {
       nlohmann::json result = job_compute_(route, normalized, control);
       store_->Finish(id, RunStatus::kDone, result, std::nullopt);
@@ -331,6 +335,27 @@ std::string RunService::Wav(const std::string& id, const std::string& name,
   }
   if (route) *route = run->route;
   return api::BuildWav(run->route, *run->result, name, encoding);
+}
+
+ArchiveSource RunService::Archive(const std::string& id) {
+  auto run = store_->Get(id, true);
+  if (!run) throw MissingRun(id);
+  if (run->status != RunStatus::kDone || !run->result) {
+    throw api::ApiError(409, "run_not_done",
+                        std::string("run is ") + RunStatusName(run->status) +
+                            "; its archive exists once it is done",
+                        "id");
+  }
+  ArchiveSource source;
+  source.route = run->route;
+  source.parts = api::DatasetArchiveParts(run->route, *run->result);
+  source.part = [this, id, route = run->route, result = *run->result](int part) {
+    if (auto stored = store_->GetPlot(id, api::DatasetPartName(part))) {
+      return std::string(stored->begin(), stored->end());
+    }
+    return api::DatasetArchivePart(route, result, part);  // not made yet (a shard still runs)
+  };
+  return source;
 }
 
 void RunService::Shutdown(std::chrono::milliseconds grace) {

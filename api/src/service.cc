@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "internal/convert.h"
+#include "internal/dataset.h"
 #include "internal/figures.h"
 #include "internal/label_json.h"
 #include "internal/routes.h"
@@ -34,10 +35,10 @@ namespace internal {
 
 const std::vector<RouteImpl>& RouteTable() {
   static const std::vector<RouteImpl> table = [] {
-    std::vector<RouteImpl> routes = {MakeFrequenciesRoute(), MakeStiffnessRoute(),
-                                     MakeEquilibriumRoute(), MakeForceProfileRoute(),
-                                     MakeDiagnoseRoute(),    MakeSweepsRoute(),
-                                     MakeTransientRoute(),   MakeSignalRoute()};
+    std::vector<RouteImpl> routes = {
+        MakeFrequenciesRoute(),  MakeStiffnessRoute(), MakeEquilibriumRoute(),
+        MakeForceProfileRoute(), MakeDiagnoseRoute(),  MakeSweepsRoute(),
+        MakeTransientRoute(),    MakeSignalRoute(),    MakeDatasetsRoute()};
     // Every compute request may be labelled; the label is checked by NormalizeRequest.
     for (RouteImpl& r : routes) r.info.request_schema["properties"]["label"] = LabelFieldSchema();
     return routes;
@@ -263,6 +264,38 @@ std::string BuildWav(const std::string& route, const json& result, const std::st
     comment += ", full scale " + std::to_string(WavFullScale(samples)) + " " + audio.unit;
   }
   return WriteWavSignal(samples, rate, encoding, comment);
+}
+
+int DatasetArchiveParts(const std::string& route, const json& result) {
+  if (route != "datasets" || !result.contains("parts")) {
+    throw ApiError(404, "no_archive", "a " + route + " run has no archive", "id");
+  }
+  return result["parts"].get<int>();
+}
+
+std::string DatasetArchivePart(const std::string& route, const json& result, int part) {
+  DatasetArchiveParts(route, result);
+  return internal::BuildDatasetPart(result.at("dataset"), part);
+}
+
+json DatasetSummary(const json& normalized) {
+  json labels = json::object();
+  for (int i = 0; i < internal::DatasetCount(normalized); ++i) {
+    const std::string label = internal::DatasetItemAt(normalized, i).label;
+    labels[label] = labels.value(label, 0) + 1;
+  }
+  return {{"count", internal::DatasetCount(normalized)},
+          {"parts", internal::DatasetPartCount(normalized)},
+          {"signals_per_part", internal::kSignalsPerPart},
+          {"format", normalized["format"]},
+          {"labels", labels},
+          {"dataset", normalized}};
+}
+
+std::string DatasetPartName(int part) {
+  char name[32];
+  std::snprintf(name, sizeof name, "archive-%06d", part);
+  return name;
 }
 
 json BearingCatalogJson() {

@@ -65,6 +65,7 @@ RouteImpl MakeDiagnoseRoute();
 RouteImpl MakeSweepsRoute();
 RouteImpl MakeTransientRoute();
 RouteImpl MakeSignalRoute();
+RouteImpl MakeDatasetsRoute();
 
 const std::vector<RouteImpl>& RouteTable();
 const RouteImpl& FindRouteImpl(const std::string& name);

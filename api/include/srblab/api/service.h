@@ -106,6 +106,9 @@ std::string RunId(const std::string& route, const nlohmann::json& normalized);
 struct JobControl {
   std::function<void(double)> progress;  // 0..1, called at least every 5 %
   std::function<bool()> cancelled;       // polled inside long loops
+  // Keeps part `part` of a result's archive (the datasets route) where DatasetArchivePart can
+  // be served from; unset: the parts are made and dropped (their size is still reported).
+  std::function<void(int part, const std::string& bytes)> store_part = nullptr;
 };
 
 // Runs a normalized request. @throws ApiError 422 when the model refuses, Cancelled on cancel.
@@ -148,6 +151,17 @@ std::string WriteWavSignal(std::span<const double> samples, double sample_rate_h
 // does not offer, 409 as WriteWavSignal or for a result that lacks it.
 std::string BuildWav(const std::string& route, const nlohmann::json& result,
                      const std::string& name, WavEncoding encoding);
+
+// A datasets run's archive (docs/SIGNALS.md, "Labelled datasets"): its parts in order make one
+// tar stream. The part count and one part's bytes, from the stored result (each part is a pure
+// function of the request). @throws ApiError 404 (not a datasets result, or a part out of range).
+int DatasetArchiveParts(const std::string& route, const nlohmann::json& result);
+std::string DatasetArchivePart(const std::string& route, const nlohmann::json& result, int part);
+// The result of a datasets request (normalized) without making its parts: count, parts, the
+// labels' counts, the request itself (the parts are made from it).
+nlohmann::json DatasetSummary(const nlohmann::json& normalized);
+// The store's name of an archive part ("archive-000012").
+std::string DatasetPartName(int part);
 
 // Bearing catalog in API units. @throws ApiError 404 for an unknown name.
 nlohmann::json BearingCatalogJson();

@@ -35,6 +35,13 @@ struct RunOptions {
   // --set NAME=VALUE: the other fields of a signal file's request (.csv, .wav, .flac), as the
   // query parameters of the HTTP route (bearing.rows=1 is a nested field).
   std::multimap<std::string, std::string> fields;
+  // --dataset SPEC.json: a datasets request (request_file is SPEC.json). With --shard I/N it
+  // writes the archive parts p ≡ I (mod N) into the store --store (sqlite in --data-dir, or
+  // postgresql://...) instead of DIR/archive.tar.
+  bool dataset = false;
+  int shard_index = 0, shard_count = 0;  // 0: no shard, the whole archive into --out
+  std::string store;
+  std::filesystem::path data_dir = "./data";
 };
 // `srblab run` arguments (after "run"). @throws UsageError.
 RunOptions ParseRunOptions(const std::vector<std::string>& args);
@@ -45,6 +52,13 @@ RunOptions ParseRunOptions(const std::vector<std::string>& args);
 // UsageError for a missing route, std::runtime_error for I/O.
 std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
                                                   const std::function<void(double)>& progress);
+
+// `srblab run --dataset`: the whole archive as out_dir/archive.tar (with result.json and
+// manifest.csv), or one shard's parts into the shared store, the run recorded done there with
+// the dataset's summary (docs/DEPLOY.md, "Datasets on Kubernetes"). Returns the files written
+// (none for a shard). @throws as RunRequestFile, StoreError.
+std::vector<std::filesystem::path> RunDataset(const RunOptions& options,
+                                              const std::function<void(double)>& progress);
 
 std::string UsageText();
 

@@ -37,6 +37,13 @@ namespace srblab::server {
 using JobCompute = std::function<nlohmann::json(
     const std::string& route, const nlohmann::json& normalized, const api::JobControl& control)>;
 
+// A run's archive as the parts that, in order, make its bytes.
+struct ArchiveSource {
+  std::string route;
+  int parts = 0;
+  std::function<std::string(int part)> part;  // @throws as api::DatasetArchivePart
+};
+
 class RunService {
  public:
   // How often a replica looks for cancel flags set on its jobs by other replicas: the cancel
@@ -91,6 +98,10 @@ class RunService {
                             std::string* route = nullptr);
   // @throws api::ApiError 404 (no such table, MissingRun), 409 (run not done), 410.
   std::string Csv(const std::string& id, const std::string& name, std::string* route = nullptr);
+  // A done datasets run's archive, part by part: from the store, or made again for a part a
+  // shard has not written yet (every part is a pure function of the request).
+  // @throws api::ApiError as Csv, 404 for a run without an archive.
+  ArchiveSource Archive(const std::string& id);
   // A done run's signal as a WAV file. @throws api::ApiError as Csv, 409 (a rate that is not a
   // whole number of Hz).
   std::string Wav(const std::string& id, const std::string& name, api::WavEncoding encoding,
