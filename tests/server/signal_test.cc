@@ -2,7 +2,9 @@
 // (libsndfile's, read back by the project's reader), and POST /v1/diagnose takes it by run id.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "server_fixture.h"
 #include "srblab/api/service.h"
@@ -43,6 +45,41 @@ TEST_F(SignalServerTest, ASignalRunOffersItsWavAndIsDiagnosedByItsRunId) {
   ASSERT_EQ(d->status, 200) << d->body.substr(0, 300);
   EXPECT_EQ(Json(d)["diagnosis"]["verdict"], "inner_race") << Json(d)["diagnosis"]["summary"];
   EXPECT_EQ(Json(d)["source"]["channel"], "acceleration");
+}
+
+// The datasets job through the server: 202 and a job, done with progress 1, and its archive
+// streamed from the parts the job stored is the archive the api makes in one process.
+TEST_F(SignalServerTest, ADatasetsJobsArchiveIsTheSingleProcessOne) {
+  const json body = {{"draw", "random"},
+                     {"count", 40},
+                     {"seed", 3},
+                     {"duration_s", 0.1},
+                     {"sample_rate_hz", 10000}};
+  auto posted = PostJson("/v1/datasets", body.dump());
+  ASSERT_EQ(posted->status, 202) << posted->body.substr(0, 300);
+  const std::string id = Json(posted)["id"];
+  json run = json::object();
+  for (int i = 0; i < 3000 && run.value("status", "") != "done"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    run = Json(client().Get("/v1/runs/" + id));
+  }
+  ASSERT_EQ(run["status"], "done") << run.dump().substr(0, 300);
+  EXPECT_EQ(run["progress"], 1);
+  EXPECT_EQ(run["archive"], "/v1/runs/" + id + "/archive.tar");
+  auto tar = client().Get("/v1/runs/" + id + "/archive.tar");
+  ASSERT_EQ(tar->status, 200);
+  EXPECT_EQ(tar->get_header_value("Content-Type"), "application/x-tar");
+  const json summary = api::DatasetSummary(api::NormalizeRequest("datasets", body));
+  std::string expected;
+  for (int p = 0; p < summary["parts"].get<int>(); ++p) {
+    expected += api::DatasetArchivePart("datasets", summary, p);
+  }
+  EXPECT_TRUE(tar->body == expected) << tar->body.size() << " bytes, expected " << expected.size();
+  auto manifest = client().Get("/v1/runs/" + id + "/data/manifest.csv");
+  EXPECT_EQ(manifest->status, 200);
+  EXPECT_EQ(client().Get("/v1/runs/" + id + "/archive.tar?x=1")->status, 200);
+  auto bad = PostJson("/v1/datasets", R"({"draw": "random", "count": 100001})");
+  EXPECT_EQ(bad->status, 400);
 }
 
 }  // namespace
