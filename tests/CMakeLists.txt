@@ -57,6 +57,11 @@ if(TARGET srblab AND Python3_FOUND)
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/two_replicas_test.py
                    $<TARGET_FILE:srblab>)
   set_tests_properties(Deploy.TwoReplicasShareOnePostgreSQL PROPERTIES TIMEOUT 300)
+  add_test(NAME Deploy.DatasetShardsMakeTheSingleProcessArchive
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/with_postgres.sh
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/dataset_shards_test.py
+                   $<TARGET_FILE:srblab>)
+  set_tests_properties(Deploy.DatasetShardsMakeTheSingleProcessArchive PROPERTIES TIMEOUT 300)
   add_test(NAME Deploy.ManifestsParseWithTheExpectedKinds
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/deploy/manifests_test.py
                    ${PROJECT_SOURCE_DIR}/deploy ${PROJECT_SOURCE_DIR}/Dockerfile)

@@ -81,6 +81,9 @@ std::string WriteWavSignal(std::span<const double> samples, double sample_rate_h
   if (out == nullptr) {
     throw std::runtime_error(std::string("libsndfile cannot write a WAV: ") + sf_strerror(nullptr));
   }
+  // A float WAV's PEAK chunk carries the time of writing: without it the same signal gives the
+  // same bytes (a dataset's archive is reproducible from its seed).
+  sf_command(out, SFC_SET_ADD_PEAK_CHUNK, nullptr, SF_FALSE);
   if (!comment.empty()) sf_set_string(out, SF_STR_COMMENT, comment.c_str());
   std::vector<double> scaled(samples.begin(), samples.end());
   if (encoding == WavEncoding::kPcm24) {
