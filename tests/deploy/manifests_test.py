@@ -230,6 +230,20 @@ def check_dockerfile(path):
     check("install-deps.sh --runtime" in text, "Dockerfile: runtime stage uses install-deps --runtime")
 
 
+def check_dataset_job(objs):
+    """The dataset Indexed Job: one shard per completion index, N in --shard = completions."""
+    job = only(objs, "Job", "srblab-dataset")
+    if not job:
+        return
+    spec = job["spec"]
+    check(spec.get("completionMode") == "Indexed", "dataset Job is an Indexed Job")
+    args = spec["template"]["spec"]["containers"][0].get("args", [])
+    shard = args[args.index("--shard") + 1] if "--shard" in args else ""
+    check(shard == f"$(JOB_COMPLETION_INDEX)/{spec.get('completions')}",
+          "dataset Job: --shard $(JOB_COMPLETION_INDEX)/completions")
+    check("--dataset" in args and "--store" in args, "dataset Job: --dataset and --store")
+
+
 def main():
     deploy_dir, dockerfile = sys.argv[1], sys.argv[2]
     docs = load_all(deploy_dir)
@@ -242,6 +256,7 @@ def main():
         listed = set(kustomize[0].get("resources", []))
         files = {os.path.basename(p) for p in top} - {"kustomization.yaml"}
         check(listed == files, "kustomization.yaml lists every manifest of deploy/kubernetes/")
+    check_dataset_job(docs.get(os.path.join(k8s_dir, "datasets", "dataset-job.yaml"), []))
     controller = docs.get(os.path.join(k8s_dir, "ingress-nginx", "controller-configmap.yaml"), [{}])
     check_front(k8s, controller[0], os.path.join(deploy_dir, "nginx", "srblab.conf.template"))
     compose = docs.get(os.path.join(deploy_dir, "compose.yaml"), [{}])[0]
