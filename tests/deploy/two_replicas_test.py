@@ -105,8 +105,11 @@ def check_cancel_across_replicas(a, b):
     check(seen["status"] == "running", f"B sees A's job running ({seen['status']})")
     status, answer = b.json("DELETE", f"/v1/runs/{job_id}")
     asked = time.monotonic()
-    check(status == 202 and answer.get("cancel_requested") is True,
-          f"DELETE on B answers 202 with cancel_requested ({status})")
+    # A polls the flag every 200 ms: it may cancel the job between B setting the flag and B
+    # reading the run back, and then B's answer is the cancelled run (200).
+    check((status == 202 and answer.get("cancel_requested") is True)
+          or (status == 200 and answer.get("status") == "cancelled"),
+          f"DELETE on B answers 202 with cancel_requested, or 200 cancelled ({status})")
     deadline = asked + CANCEL_TIMEOUT_S
     while time.monotonic() < deadline:
         status, seen = b.json("GET", f"/v1/runs/{job_id}")

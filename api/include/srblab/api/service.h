@@ -124,6 +124,9 @@ struct JobControl {
   // caller's workers. Empty: one after the other on the calling thread.
   std::function<void(std::size_t n, const std::function<void(std::size_t)>& body)> parallel =
       nullptr;
+  // Keeps part `part` of a result's archive (the datasets route) where DatasetArchivePart can
+  // be served from; unset: the parts are made and dropped (their size is still reported).
+  std::function<void(int part, const std::string& bytes)> store_part = nullptr;
 };
 
 // Packed arrays: a big array of doubles inside a result as a JSON binary value (subtype
@@ -162,6 +165,34 @@ render::Figure BuildReferencePlot(const std::string& route, const nlohmann::json
                                   const nlohmann::json& reference);
 std::string BuildCsv(const std::string& route, const nlohmann::json& result,
                      const std::string& name);
+
+// Signals a stored result offers as WAV files (the signal route's "signal").
+std::vector<std::string> AudioNames(const std::string& route, const nlohmann::json& result);
+
+// A WAV file's samples: 32-bit float as stored (in the signal's unit), or 24-bit PCM scaled so
+// the largest |value| is full scale (WavFullScale; the file's comment says what full scale is).
+enum class WavEncoding { kFloat, kPcm24 };
+// The full scale of pcm_24: max |x|, 1 for an all-zero signal.
+double WavFullScale(std::span<const double> samples);
+// One channel at sample_rate_hz, written by libsndfile; comment goes into the file's INFO.
+// @throws ApiError 409 no_wav_sample_rate for a rate that is not a whole number of Hz.
+std::string WriteWavSignal(std::span<const double> samples, double sample_rate_hz,
+                           WavEncoding encoding, const std::string& comment = "");
+// The stored result's signal `name` as a WAV file. @throws ApiError 404 for a name the result
+// does not offer, 409 as WriteWavSignal or for a result that lacks it.
+std::string BuildWav(const std::string& route, const nlohmann::json& result,
+                     const std::string& name, WavEncoding encoding);
+
+// A datasets run's archive (docs/SIGNALS.md, "Labelled datasets"): its parts in order make one
+// tar stream. The part count and one part's bytes, from the stored result (each part is a pure
+// function of the request). @throws ApiError 404 (not a datasets result, or a part out of range).
+int DatasetArchiveParts(const std::string& route, const nlohmann::json& result);
+std::string DatasetArchivePart(const std::string& route, const nlohmann::json& result, int part);
+// The result of a datasets request (normalized) without making its parts: count, parts, the
+// labels' counts, the request itself (the parts are made from it).
+nlohmann::json DatasetSummary(const nlohmann::json& normalized);
+// The store's name of an archive part ("archive-000012").
+std::string DatasetPartName(int part);
 
 // Bearing catalog in API units. @throws ApiError 404 for an unknown name.
 nlohmann::json BearingCatalogJson();
