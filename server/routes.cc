@@ -229,15 +229,14 @@ std::vector<Route> RunOutputRoutes() {
        .pattern = "/v1/runs/{id}/archive.tar",
        .label = "getArchive",
        .handler = GetArchive,
-       .summary = "A done datasets run's archive: tar of signals/NNNNNN.wav|csv and "
-                  "manifest.csv, streamed part by part",
+       .summary = "A datasets run's archive: tar of signals/NNNNNN.wav|csv and manifest.csv, "
+                  "streamed part by part (parts the job has not stored yet are made on the fly)",
        .tag = "runs",
        .parameters = {kRunId},
        .responses = {{"200", Ok("POSIX tar (chunked)",
                                 {{"application/x-tar",
                                   {{"schema", {{"type", "string"}, {"format", "binary"}}}}}})},
                      {"404", ErrorReply("The run is not a datasets run")},
-                     {"409", ErrorReply("The run is not done")},
                      {"410", kGone}},
        .example_params = {{"id", "{dataset_run}"}}},
       {.method = Method::kGet,

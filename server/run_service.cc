@@ -340,20 +340,23 @@ std::string RunService::Wav(const std::string& id, const std::string& name,
 ArchiveSource RunService::Archive(const std::string& id) {
   auto run = store_->Get(id, true);
   if (!run) throw MissingRun(id);
-  if (run->status != RunStatus::kDone || !run->result) {
-    throw api::ApiError(409, "run_not_done",
-                        std::string("run is ") + RunStatusName(run->status) +
-                            "; its archive exists once it is done",
+  if (run->route != "datasets") {
+    throw api::ApiError(404, "no_archive", "run " + id + " (" + run->route + ") has no archive",
                         "id");
   }
+  // Every part is a function of the request: an unfinished run's archive is the same bytes,
+  // its parts not stored yet made here.
+  const nlohmann::json result = run->status == RunStatus::kDone && run->result
+                                    ? *run->result
+                                    : api::DatasetSummary(run->request);
   ArchiveSource source;
   source.route = run->route;
-  source.parts = api::DatasetArchiveParts(run->route, *run->result);
-  source.part = [this, id, route = run->route, result = *run->result](int part) {
+  source.parts = api::DatasetArchiveParts(run->route, result);
+  source.part = [this, id, route = run->route, result](int part) {
     if (auto stored = store_->GetPlot(id, api::DatasetPartName(part))) {
       return std::string(stored->begin(), stored->end());
     }
-    return api::DatasetArchivePart(route, result, part);  // not made yet (a shard still runs)
+    return api::DatasetArchivePart(route, result, part);
   };
   return source;
 }

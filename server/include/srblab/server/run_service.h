@@ -98,9 +98,10 @@ class RunService {
                             std::string* route = nullptr);
   // @throws api::ApiError 404 (no such table, MissingRun), 409 (run not done), 410.
   std::string Csv(const std::string& id, const std::string& name, std::string* route = nullptr);
-  // A done datasets run's archive, part by part: from the store, or made again for a part a
-  // shard has not written yet (every part is a pure function of the request).
-  // @throws api::ApiError as Csv, 404 for a run without an archive.
+  // A datasets run's archive, part by part: from the store, or made here for a part not written
+  // yet (the job or a shard still runs; every part is a pure function of the request), so a
+  // queued or running run's archive is already the final bytes.
+  // @throws api::ApiError 404 (no such run, or not a datasets run), 410.
   ArchiveSource Archive(const std::string& id);
   // A done run's signal as a WAV file. @throws api::ApiError as Csv, 409 (a rate that is not a
   // whole number of Hz).
