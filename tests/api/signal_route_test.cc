@@ -159,6 +159,21 @@ TEST(SignalRoute, AStoredForceProfileRunGivesTheSameRecordAsItsRequestInline) {
   EXPECT_EQ(from_store.result["input_unit"], "N");
 }
 
+// A transient's housing-side motion as the input: its acceleration (m/s²) through the mode.
+TEST(SignalRoute, ATransientRunsAccelerationIsAnInputInItsUnit) {
+  const StoredRun transient =
+      RunOf("transient", {{"duration_s", 0.05}, {"run_in_s", 0.01}, {"include", json::array()}});
+  const StoredRun signal =
+      RunOf("signal", {{"source", {{"run_id", kRunId}, {"channel", "bearings[1].acceleration.x"}}}},
+            LookupOf(transient));
+  EXPECT_EQ(signal.request["signal_unit"], "m/s^2");
+  EXPECT_EQ(signal.result["input_unit"], "m/s^2");
+  EXPECT_EQ(signal.result["sample_rate_hz"], transient.result["sample_rate_hz"]);
+  EXPECT_EQ(signal.result["signal"]["acceleration_m_per_s2"].size(),
+            transient.result["signals"]["bearings"][1]["acceleration"]["x_m_per_s2"].size());
+  EXPECT_GT(signal.result["clean_rms_m_per_s2"].get<double>(), 0);
+}
+
 TEST(SignalRoute, AFrfTableOfOneFlatBandPassesTheForceScaled) {
   json body = SensorRequest(json::array());
   body.erase("modes");
