@@ -4,8 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include <numbers>
+#include <vector>
 
+#include "srblab/engine/bearing_force.h"
 #include "srblab/engine/force_profile.h"
+#include "srblab/engine/kinematics.h"
 #include "srblab/engine/spectrum.h"
 
 namespace srblab::engine {
@@ -95,6 +98,49 @@ void BM_EnvelopeSpectrum20k(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_EnvelopeSpectrum20k)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace srblab::engine
+
+namespace srblab::engine {
+namespace {
+
+// The force kernel alone over the 20 000 instants of 1 s at 750 rpm, the outer defect case:
+// the one-pose CalcForce with its scalar roller loop (arg 0, the oracle, what CalcForceProfile
+// called before) against CalcForceBlock's SIMD lanes (arg 1). One process for both, so that a
+// loaded machine slows both alike.
+void BM_ForceKernelOuterDefect(benchmark::State& state) {
+  const ForceProfileSpec spec = PapersOuterDefectCase();
+  const BearingForceModel model(spec.bearing, spec.speeds);
+  const double cage_speed = CalcCageSpeed(spec.bearing.geometry, spec.speeds);
+  constexpr int kSamples = 20000, kBlock = BearingForceModel::kForceBlock;
+  std::vector<BearingPose> poses(kSamples);
+  for (int i = 0; i < kSamples; ++i) {
+    const double t = i / spec.sample_rate;
+    poses[i] = {.cage_angle = cage_speed * t, .inner_ring_angle = spec.speeds.inner * t};
+  }
+  std::vector<double> fx(kSamples), fy(kSamples), fz(kSamples);
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      for (int i = 0; i < kSamples; ++i) {
+        const Eigen::Vector3d f = model.CalcForce(spec.displacement, poses[i]);
+        fx[i] = f.x();
+        fy[i] = f.y();
+        fz[i] = f.z();
+      }
+    } else {
+      for (int i = 0; i < kSamples; i += kBlock) {
+        model.CalcForceBlock(spec.displacement, &poses[i], kBlock, &fx[i], &fy[i], &fz[i]);
+      }
+    }
+    benchmark::DoNotOptimize(fy.data());
+  }
+}
+BENCHMARK(BM_ForceKernelOuterDefect)
+    ->ArgName("block")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace srblab::engine

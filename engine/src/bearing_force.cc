@@ -1,5 +1,6 @@
 #include "srblab/engine/bearing_force.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -336,6 +337,55 @@ Eigen::Vector3d BearingForceModel::CalcForce(const Eigen::Vector3d& e,
   Eigen::Vector3d force = SumHealthyForces<false>(e, c, s, nullptr);
   if (!defect_geometry_.empty()) force += CalcDefectCorrection(e, pose, c, s, nullptr, nullptr);
   return force;
+}
+
+void BearingForceModel::CalcForceBlock(const Eigen::Vector3d& e, const BearingPose* poses,
+                                       int count, double* fx, double* fy, double* fz) const {
+  if (HasSpeedEffects()) [[unlikely]] {
+    for (int j = 0; j < count; ++j) {
+      const Eigen::Vector3d force = CalcForce(e, poses[j]);
+      fx[j] = force.x();
+      fy[j] = force.y();
+      fz[j] = force.z();
+    }
+    return;
+  }
+  using Lanes = Eigen::Array<double, kForceBlock, 1>;
+  Lanes c, s;
+  for (int j = 0; j < kForceBlock; ++j) {
+    const double angle = poses[std::min(j, count - 1)].cage_angle;  // spare lanes repeat the last
+    c(j) = std::cos(angle);
+    s(j) = std::sin(angle);
+  }
+  const double offset = deflection_offset_, offset_squared = offset * offset;
+  const double k = stiffness_.total;
+  Lanes sum_x = Lanes::Zero(), sum_y = Lanes::Zero(), sum_z = Lanes::Zero();
+  for (int i = 0; i < roller_count_; ++i) {
+    // SumHealthyForces' operations in its order, one lane per instant.
+    const Lanes cos_beta = base_cos_(i) * c - base_sin_(i) * s;
+    const Lanes sin_beta = base_sin_(i) * c + base_cos_(i) * s;
+    const Lanes radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;  // eq. 4
+    const double axial = axial0_(i) + e.z();
+    const Lanes distance_squared = radial * radial + axial * axial;
+    const auto loaded = distance_squared > offset_squared;
+    if (!loaded.any()) continue;                       // in its clearance at every instant: no load
+    const Lanes distance = distance_squared.sqrt();    // A (eq. 3)
+    const Lanes delta = (distance - offset).max(0.0);  // eqs. 5, 6
+    const Lanes load = k * delta * delta.sqrt();       // eq. 1
+    // An unloaded lane adds an exact zero, as the scalar loop's skip adds nothing.
+    const Lanes load_per_distance = loaded.select(load / distance, 0.0);
+    sum_x -= load_per_distance * radial * cos_beta;
+    sum_y -= load_per_distance * radial * sin_beta;
+    sum_z -= load_per_distance * axial;
+  }
+  for (int j = 0; j < count; ++j) {
+    Eigen::Vector3d force(sum_x(j), sum_y(j), sum_z(j));
+    if (!defect_geometry_.empty())
+      force += CalcDefectCorrection(e, poses[j], c(j), s(j), nullptr, nullptr);
+    fx[j] = force.x();
+    fy[j] = force.y();
+    fz[j] = force.z();
+  }
 }
 
 Eigen::Vector3d BearingForceModel::CalcForceAndRollerLoads(const Eigen::Vector3d& e,

@@ -1,6 +1,7 @@
 #include "srblab/engine/force_profile.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -160,7 +161,26 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
   const Eigen::Vector3d e = out.displacement;
   RollerArray loads;
   int done = 0;
-  for (int i = 0; i < n; ++i) {
+  // Blocks of instants through the SIMD kernel; a block never straddles a progress check.
+  static_assert(kProgressInterval % BearingForceModel::kForceBlock == 0);
+  for (int i = 0; i < n && !spec.keep_roller_loads; i += BearingForceModel::kForceBlock) {
+    if (progress && i % kProgressInterval == 0 && i > 0 && !progress(static_cast<double>(i) / n)) {
+      out.cancelled = true;
+      break;
+    }
+    const int count = std::min(BearingForceModel::kForceBlock, n - i);
+    std::array<BearingPose, BearingForceModel::kForceBlock> poses;
+    for (int j = 0; j < count; ++j) {
+      const double t = (i + j) / spec.sample_rate;
+      poses[j] = varying ? motion.PoseAt(t)
+                         : BearingPose{.cage_angle = cage_speed * t,
+                                       .inner_ring_angle = speeds.inner * t,
+                                       .outer_ring_angle = speeds.outer * t};
+    }
+    model.CalcForceBlock(e, poses.data(), count, &out.fx(i), &out.fy(i), &out.fz(i));
+    done = i + count;
+  }
+  for (int i = 0; i < n && spec.keep_roller_loads; ++i) {
     if (progress && i % kProgressInterval == 0 && i > 0 && !progress(static_cast<double>(i) / n)) {
       out.cancelled = true;
       break;
@@ -170,13 +190,8 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
                                      : BearingPose{.cage_angle = cage_speed * t,
                                                    .inner_ring_angle = speeds.inner * t,
                                                    .outer_ring_angle = speeds.outer * t};
-    Eigen::Vector3d f;
-    if (spec.keep_roller_loads) {
-      f = model.CalcForceAndRollerLoads(e, pose, &loads);
-      out.roller_loads.row(i) = loads.head(rollers).matrix().transpose();
-    } else {
-      f = model.CalcForce(e, pose);
-    }
+    const Eigen::Vector3d f = model.CalcForceAndRollerLoads(e, pose, &loads);
+    out.roller_loads.row(i) = loads.head(rollers).matrix().transpose();
     out.fx(i) = f.x();
     out.fy(i) = f.y();
     out.fz(i) = f.z();

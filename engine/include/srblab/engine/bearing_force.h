@@ -118,6 +118,14 @@ class BearingForceModel {
   Eigen::Vector3d CalcForceAndJacobian(const Eigen::Vector3d& e, const BearingPose& pose,
                                        Eigen::Matrix3d* jacobian) const;
 
+  // CalcForce at `count` (1 ... kForceBlock) poses at once, into fx, fy, fz: the healthy sum runs
+  // over the instants of a roller in SIMD lanes (rollers in roller order, so each instant's force
+  // is CalcForce's bit for bit; that one-pose path stays the oracle), and a roller unloaded at
+  // every instant of the block costs no square root. With speed effects: CalcForce per pose.
+  static constexpr int kForceBlock = 16;
+  void CalcForceBlock(const Eigen::Vector3d& e, const BearingPose* poses, int count, double* fx,
+                      double* fy, double* fz) const;
+
  private:
   // Roller geometry at an instant: cos β, sin β, δr, δz and A per roller.
   struct RollerGeometry {
