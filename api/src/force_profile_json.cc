@@ -6,6 +6,7 @@
 #include "internal/schema.h"
 #include "internal/setup_json.h"
 #include "internal/spectra_json.h"
+#include "internal/speed_profile_json.h"
 #include "srblab/api/units.h"
 
 namespace srblab::api::internal {
@@ -111,6 +112,7 @@ json ForceProfileSchema() {
       {"mounting", MountingFieldSchema()},
       {"speed_effects", SpeedEffectsFieldSchema()},
       {"cage_slip", CageSlipFieldSchema()},
+      {"speed_profile", SpeedProfileFieldSchema("the start of the record")},
       {"peaks", PeaksSchema()},
       {"include",
        IncludeFieldSchema(ForceProfileTrimmable(), {"force", "spectrum", "envelope_spectrum"})}};
@@ -128,6 +130,19 @@ json CompleteForceProfile(json j) {
     j["displacement_um"] = {{"x", 0.0}, {"y", kPaperDisplacementYUm}, {"z", 0.0}};
   }
   CheckSampleCounts(j);
+  CheckSpeedProfile(j);
+  if (j.contains("speed_profile") && j.contains("load_N")) {
+    throw ApiError(400, "conflicting_fields",
+                   "speed_profile: a load is solved at one speed; give displacement_um instead",
+                   "speed_profile");
+  }
+  if (j.contains("speed_profile") && j.contains("speed_effects") &&
+      j["speed_effects"]["centrifugal"].get<bool>()) {
+    throw ApiError(400, "conflicting_fields",
+                   "speed_profile: speed effects are evaluated at one speed; drop "
+                   "speed_effects.centrifugal",
+                   "speed_profile");
+  }
   j["defects"] = CompleteDefects(j["defects"], "defects");
   CheckEnvelopeBand(j["envelope"], j["sample_rate_hz"].get<double>());
   // Defects must be runnable on this bearing: refused now, before any work.
@@ -143,6 +158,7 @@ engine::ForceProfileSpec ForceProfileSpecFromJson(const json& request) {
   spec.bearing = SetupFromJson(request);
   spec.bearing.defects = DefectsFromJson(request["defects"]);
   spec.speeds = SpeedsFromJson(request);
+  spec.speed_profile = SpeedProfileFromJson(request);
   if (request.contains("load_N")) {
     spec.load = Vector3FromJson(request["load_N"], 1.0);
   } else {

@@ -9,6 +9,7 @@
 #include "internal/routes.h"
 #include "internal/setup_json.h"
 #include "internal/spectra_json.h"
+#include "internal/speed_profile_json.h"
 #include "srblab/api/units.h"
 #include "srblab/engine/force_profile_analysis.h"
 
@@ -74,8 +75,15 @@ json ForceProfileResultToJson(const engine::ForceProfileAnalysis& a,
   out["speed_rpm"] = request["speed_rpm"];
   out["frequencies"] = FrequenciesToJson(p.frequencies);
   out["realised_frequencies"] = FrequenciesToJson(p.realised_frequencies);
+  engine::RingSpeeds mean_speeds = spec.speeds;
+  if (spec.speed_profile) {
+    const double duration = p.sample_count / p.sample_rate;
+    mean_speeds.inner = spec.speed_profile->AngleAt(duration) / duration;
+    out["shaft_speed"] = ShaftSpeedToJson(*spec.speed_profile, 0, duration);
+    out["orders"] = OrdersToJson(p.frequencies);
+  }
   out["cage_speed"] =
-      CageSpeedToJson(p.cage_speed, engine::CalcCageSpeed(spec.bearing.geometry, spec.speeds));
+      CageSpeedToJson(p.cage_speed, engine::CalcCageSpeed(spec.bearing.geometry, mean_speeds));
   out["operating_clearance"] = OperatingClearanceToJson(p.clearance);
   out["centrifugal_force_N"] = p.centrifugal_force;
   out["displacement_um"] = Vector3ToJson(p.displacement, units::kMetrePerMicrometre);

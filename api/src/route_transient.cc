@@ -6,6 +6,7 @@
 #include "internal/routes.h"
 #include "internal/setup_json.h"
 #include "internal/spectra_json.h"
+#include "internal/speed_profile_json.h"
 #include "internal/transient_json.h"
 #include "srblab/api/units.h"
 #include "srblab/engine/transient_analysis.h"
@@ -106,8 +107,12 @@ json TransientResultToJson(const engine::TransientAnalysis& a, const engine::Tra
   json bearings = json::array(), signals = json::array(), spectra = json::array();
   for (int k = 0; k < 2; ++k) {
     const engine::BearingGeometry& g = spec.bearings[k].setup.geometry;
-    bearings.push_back(BearingToJson(a.bearings[k], request["bearings"][k], g.name,
-                                     engine::CalcCageSpeed(g, {.inner = spec.speed, .outer = 0})));
+    // The kinematic cage speed of the recorded window's mean speed (a.frequencies' speed).
+    const double mean_speed = a.bearings[k].frequencies.shaft_hz * units::kRadPerSecondPerHz;
+    bearings.push_back(
+        BearingToJson(a.bearings[k], request["bearings"][k], g.name,
+                      engine::CalcCageSpeed(
+                          g, {.inner = spec.speed_profile ? mean_speed : spec.speed, .outer = 0})));
     signals.push_back(SignalsToJson(t.bearings[k]));
     spectra.push_back(SpectraToJson(a.bearings[k]));
   }
@@ -117,6 +122,11 @@ json TransientResultToJson(const engine::TransientAnalysis& a, const engine::Tra
   const engine::MassProperties& m = t.mass_properties;
   json out = SummaryToJson(t.summary);
   out["speed_rpm"] = request["speed_rpm"];
+  if (spec.speed_profile) {
+    out["shaft_speed"] =
+        ShaftSpeedToJson(*spec.speed_profile, t.start_time, t.start_time + spec.duration);
+    out["orders"] = OrdersToJson(a.bearings[0].frequencies);
+  }
   out["mass_properties"] = {{"mass_kg", m.mass},
                             {"length_mm", units::MToMm(m.length)},
                             {"centre_of_mass_mm", units::MToMm(m.centre_of_mass)},

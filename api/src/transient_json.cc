@@ -8,6 +8,7 @@
 #include "internal/schema.h"
 #include "internal/setup_json.h"
 #include "internal/spectra_json.h"
+#include "internal/speed_profile_json.h"
 #include "srblab/api/units.h"
 
 namespace srblab::api::internal {
@@ -250,6 +251,7 @@ json TransientSchema() {
           {"description", "bearing 1 (nearer the shaft start) and bearing 2"}}},
         {"defects", DefectsFieldSchema()},
         {"speed_rpm", Range(NumberField(750, "rotor speed in rpm"), 0, 1e5, true)},
+        {"speed_profile", SpeedProfileFieldSchema("the start of the run-in")},
         {"duration_s", Range(NumberField(1.0, "recorded time after the run-in in s"), 0,
                              Limits::kMaxDurationS, true)},
         {"run_in_s", Range(NumberField(EngineDefaults().run_in,
@@ -277,6 +279,18 @@ json CompleteTransient(json j) {
   j = MoveDefectShorthand(std::move(j));
   CompleteBearings(&j);
   CheckTransientLimits(j);
+  CheckSpeedProfile(j);
+  if (j.contains("speed_profile")) {
+    for (size_t k = 0; k < j["bearings"].size(); ++k) {
+      const json& b = j["bearings"][k];
+      if (b.contains("speed_effects") && b["speed_effects"]["centrifugal"].get<bool>()) {
+        throw ApiError(400, "conflicting_fields",
+                       "speed_profile: speed effects are evaluated at one speed; drop " +
+                           IndexPath("bearings", k) + ".speed_effects.centrifugal",
+                       "speed_profile");
+      }
+    }
+  }
   CheckRotor(j);
   return j;
 }
@@ -309,6 +323,7 @@ engine::TransientSpec TransientSpecFromJson(const json& request) {
     rb.housing.damping = XyzFromJson(b["housing"]["damping_N_s_per_m"]);
   }
   spec.speed = units::RpmToRadS(request["speed_rpm"].get<double>());
+  spec.speed_profile = SpeedProfileFromJson(request);
   spec.duration = request["duration_s"].get<double>();
   spec.run_in = request["run_in_s"].get<double>();
   spec.sample_rate = request["sample_rate_hz"].get<double>();

@@ -40,6 +40,11 @@ int ValidateProfileSpec(const ForceProfileSpec& spec) {
   if (!std::isfinite(spec.sample_rate) || spec.sample_rate <= 0) {
     RefuseParameter("sample_rate", spec.sample_rate, "must be positive and finite, in Hz");
   }
+  if (spec.speed_profile && (spec.bearing.speed_effects.centrifugal || spec.load)) {
+    RefuseParameter("speed_profile", "set",
+                    "cannot be combined with speed effects or a load: both are evaluated at one "
+                    "speed; give a displacement and no speed effects");
+  }
   const double samples = std::round(spec.duration * spec.sample_rate);
   if (!(samples >= 2) || samples > kMaxProfileSamples) {
     RefuseParameter("duration", spec.duration,
@@ -93,18 +98,24 @@ void AddTruncationWarning(const BearingForceModel& model, const Eigen::Vector3d&
   if (auto warning = CheckContactTruncation(model, rollers)) out->warnings.push_back(*warning);
 }
 
+double MeanInnerSpeed(const SpeedProfile& profile, double duration) {
+  return profile.AngleAt(duration) / duration;
+}
+
 // Everything of a profile but its samples: rate, frequencies, defect geometry and warnings, and the
 // displacement (solved from the load when the spec gives one).
 ForceProfile StartProfile(const ForceProfileSpec& spec, const BearingForceModel& model,
                           const BearingMotion& motion) {
   ForceProfile out;
   out.sample_rate = spec.sample_rate;
-  out.frequencies = CalcCharacteristicFrequencies(spec.bearing.geometry, spec.speeds);
+  RingSpeeds speeds = spec.speeds;
+  if (spec.speed_profile) speeds.inner = MeanInnerSpeed(*spec.speed_profile, spec.duration);
+  out.frequencies = CalcCharacteristicFrequencies(spec.bearing.geometry, speeds);
   out.realised_frequencies = out.frequencies;
   out.cage_speed = motion.CageSpeedOver(0, spec.duration);
   if (spec.bearing.cage_slip.IsActive()) {
     out.realised_frequencies =
-        CalcFrequenciesAtCageSpeed(spec.bearing.geometry, spec.speeds, out.cage_speed.mean);
+        CalcFrequenciesAtCageSpeed(spec.bearing.geometry, speeds, out.cage_speed.mean);
   }
   out.clearance = model.operating_clearance();
   out.centrifugal_force = model.centrifugal_force();
@@ -141,7 +152,7 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
   const BearingMotion motion = [&] {
     try {
       return BearingMotion(spec.bearing.geometry, spec.speeds, spec.bearing.cage_slip,
-                           spec.duration);
+                           spec.duration, spec.speed_profile);
     } catch (const InvalidParameter& e) {
       throw e.Within("bearing.cage_slip");
     }

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "srblab/engine/errors.h"
 
@@ -88,8 +89,13 @@ void ValidateCageSlip(const CageSlip& slip, double end_time) {
 }
 
 BearingMotion::BearingMotion(const BearingGeometry& g, const RingSpeeds& speeds,
-                             const CageSlip& slip, double end_time)
-    : speeds_(speeds), kinematic_(CalcCageSpeed(g, speeds)) {
+                             const CageSlip& slip, double end_time,
+                             std::optional<SpeedProfile> inner_speed)
+    : speeds_(speeds),
+      inner_speed_(std::move(inner_speed)),
+      gamma_(Gamma(g)),
+      slip_mean_(slip.mean),
+      kinematic_(CalcCageSpeed(g, speeds)) {
   ValidateCageSlip(slip, end_time);
   cage_speed_ = slip.mean == 0 ? kinematic_ : kinematic_ * (1 - slip.mean);
   if (slip.spread == 0) return;
@@ -104,13 +110,34 @@ BearingMotion::BearingMotion(const BearingGeometry& g, const RingSpeeds& speeds,
   step_angle_.resize(n);
   double x = normal.Next();
   for (int k = 0; k < n; ++k) {
-    steps_[k] = kinematic_ * (1 - slip.mean - slip.spread * x);
+    const double kinematic = inner_speed_ ? KinematicCageSpeedAt(k * step_) : kinematic_;
+    steps_[k] = kinematic * (1 - slip.mean - slip.spread * x);
     x = decay * x + kick * normal.Next();
   }
   step_angle_[0] = 0;
   for (int k = 1; k < n; ++k) {
     step_angle_[k] = step_angle_[k - 1] + 0.5 * step_ * (steps_[k - 1] + steps_[k]);
   }
+}
+
+double BearingMotion::KinematicCageSpeedAt(double t) const {
+  if (!inner_speed_) return kinematic_;
+  return 0.5 * (inner_speed_->SpeedAt(t) * (1 - gamma_) + speeds_.outer * (1 + gamma_));
+}
+
+double BearingMotion::KinematicCageSpeedOver(double t0, double t1) const {
+  if (!inner_speed_) return kinematic_;
+  const double inner = inner_speed_->AngleAt(t1) - inner_speed_->AngleAt(t0);
+  return 0.5 * (inner * (1 - gamma_) / (t1 - t0) + speeds_.outer * (1 + gamma_));
+}
+
+BearingPose BearingMotion::PoseOnProfile(double t) const {
+  const double inner = inner_speed_->AngleAt(t);
+  const double outer = speeds_.outer * t;
+  const double cage = steps_.empty()
+                          ? (1 - slip_mean_) * 0.5 * ((1 - gamma_) * inner + (1 + gamma_) * outer)
+                          : CageAngleOnGrid(t);
+  return {.cage_angle = cage, .inner_ring_angle = inner, .outer_ring_angle = outer};
 }
 
 double BearingMotion::CageAngleOnGrid(double t) const {
@@ -124,7 +151,8 @@ double BearingMotion::CageAngleOnGrid(double t) const {
 }
 
 double BearingMotion::CageSpeedAt(double t) const {
-  if (steps_.empty()) return cage_speed_;
+  if (steps_.empty())
+    return inner_speed_ ? (1 - slip_mean_) * KinematicCageSpeedAt(t) : cage_speed_;
   const int last = static_cast<int>(steps_.size()) - 1;
   if (!(t > 0)) return steps_[0];
   const int k = std::min(static_cast<int>(t / step_), last);

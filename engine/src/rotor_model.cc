@@ -82,6 +82,16 @@ void ValidateRotorSpec(const TransientSpec& spec, double shaft_length) {
                      spec.initial_velocity(c), "must be finite");
   }
   ValidateBearingSupports(spec.bearings, shaft_length);
+  if (spec.speed_profile) {
+    for (std::size_t k = 0; k < spec.bearings.size(); ++k) {
+      if (spec.bearings[k].setup.speed_effects.centrifugal) {
+        RefuseParameter("speed_profile", "set",
+                        "cannot be combined with speed effects (" +
+                            Indexed("bearings", k, "setup.speed_effects") +
+                            "): they are evaluated at one speed");
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -92,7 +102,9 @@ RotorModel::RotorModel(const TransientSpec& spec) : mass_(CalcMassProperties(spe
   speeds_ = {.inner = spec.speed, .outer = 0};
   gravity_ = spec.gravity;
   linear_stiffness_ = spec.linear_bearing_stiffness;
-  unbalance_force_ = ub.mass * ub.eccentricity * spec.speed * spec.speed;
+  speed_profile_ = spec.speed_profile;
+  unbalance_moment_ = ub.mass * ub.eccentricity;
+  unbalance_force_ = unbalance_moment_ * spec.speed * spec.speed;
   unbalance_phase_ = ub.phase;
   unbalance_offset_ = ub.position.value_or(mass_.centre_of_mass) - mass_.centre_of_mass;
   for (const RotorLoad& load : spec.loads) {
@@ -106,7 +118,7 @@ RotorModel::RotorModel(const TransientSpec& spec) : mass_(CalcMassProperties(spe
     try {
       bearings_.push_back({.model = BearingForceModel(b.setup, speeds_),
                            .motion = BearingMotion(b.setup.geometry, speeds_, b.setup.cage_slip,
-                                                   spec.run_in + spec.duration),
+                                                   spec.run_in + spec.duration, speed_profile_),
                            .z = b.position - mass_.centre_of_mass,
                            .housing = -1,
                            .damping = b.damping,
@@ -146,7 +158,18 @@ void RotorModel::CalcAcceleration(double t, const double* u, const double* v, do
     }
     if (forces) (*forces)[k] = f;
   }
-  if (with_unbalance && unbalance_force_ > 0) {
+  if (with_unbalance && speed_profile_ && unbalance_moment_ > 0) {
+    // F = m_u e_u (Ω² r̂ + Ω̇ t̂) of the unbalance at angle θ(t) + phase.
+    const double angle = speed_profile_->AngleAt(t) + unbalance_phase_;
+    const double omega = speed_profile_->SpeedAt(t), alpha = speed_profile_->AccelerationAt(t);
+    const double radial = unbalance_moment_ * omega * omega, tangential = unbalance_moment_ * alpha;
+    const double c = std::cos(angle), s = std::sin(angle);
+    const double fx = radial * c - tangential * s, fy = radial * s + tangential * c;
+    total.x() += fx;
+    total.y() += fy;
+    moment_x -= unbalance_offset_ * fy;
+    moment_y += unbalance_offset_ * fx;
+  } else if (with_unbalance && unbalance_force_ > 0) {
     const double angle = speeds_.inner * t + unbalance_phase_;
     const double fx = unbalance_force_ * std::cos(angle), fy = unbalance_force_ * std::sin(angle);
     total.x() += fx;
@@ -157,7 +180,8 @@ void RotorModel::CalcAcceleration(double t, const double* u, const double* v, do
   total += load_force_;
   moment_x += load_moment_x_;
   moment_y += load_moment_y_;
-  const double gyro = mass_.polar_inertia * speeds_.inner;  // I_p Ω
+  const double shaft_speed = speed_profile_ ? speed_profile_->SpeedAt(t) : speeds_.inner;
+  const double gyro = mass_.polar_inertia * shaft_speed;  // I_p Ω
   a[0] = total.x() / mass_.mass;
   a[1] = total.y() / mass_.mass - gravity_;
   a[2] = total.z() / mass_.mass;

@@ -19,11 +19,17 @@ BearingResponseAnalysis AnalyzeBearing(const TransientAnalysisSpec& spec, const 
                                        const BearingSetup& setup, double sample_rate) {
   BearingResponseAnalysis out;
   const BearingGeometry& geometry = setup.geometry;
-  const RingSpeeds speeds{.inner = spec.transient.speed, .outer = 0};
+  const TransientSpec& t = spec.transient;
+  RingSpeeds speeds{.inner = t.speed, .outer = 0};
+  if (t.speed_profile) {  // the frequencies at the recorded window's mean speed
+    speeds.inner =
+        (t.speed_profile->AngleAt(t.run_in + t.duration) - t.speed_profile->AngleAt(t.run_in)) /
+        t.duration;
+  }
   out.frequencies = CalcCharacteristicFrequencies(geometry, speeds);
   // The same walk the integration ran on (one seed, one grid), read over the recorded window.
-  const TransientSpec& t = spec.transient;
-  const BearingMotion motion(geometry, speeds, setup.cage_slip, t.run_in + t.duration);
+  const BearingMotion motion(geometry, speeds, setup.cage_slip, t.run_in + t.duration,
+                             t.speed_profile);
   out.cage_speed = motion.CageSpeedOver(t.run_in, t.run_in + t.duration);
   out.realised_frequencies = setup.cage_slip.IsActive()
                                  ? CalcFrequenciesAtCageSpeed(geometry, speeds, out.cage_speed.mean)

@@ -64,6 +64,8 @@ class RotorModel {
   std::vector<Bearing> bearings_;
   int dofs_ = kRotorDofs;
   RingSpeeds speeds_;
+  std::optional<SpeedProfile> speed_profile_;  // Ω(t) when the spec gives one
+  double unbalance_moment_ = 0;                // m_u e_u, in kg·m
   double gravity_ = 0;
   double linear_stiffness_ = 0;
   double unbalance_force_ = 0;   // m_u e_u Ω², in N

@@ -5,14 +5,18 @@
 //   with f_R = |ω_in − ω_out| / 2π:  FTF = f_R/2 (1 − γ), BPFO = N f_R/2 (1 − γ),
 //   BPFI = N f_R/2 (1 + γ), BSF = d_p/(2 d_r) f_R (1 − γ²).
 // The cage angle θ_c(t) = ∫ ω_c(t') dt' integrates a cage speed that may vary (BearingMotion):
-// ω_c t for a constant speed without slip, ω_c (1 − s(t)) with the slip s(t) of CageSlip.
+// ω_c t for a constant speed without slip, ω_c (1 − s(t)) with the slip s(t) of CageSlip. With a
+// shaft speed profile (speed_profile.h) the inner ring turns θ_in(t) = ∫ ω_in dt, closed form per
+// linear segment, and the kinematic cage angle is [(1 − γ) θ_in + (1 + γ) θ_out] / 2.
 #pragma once
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "srblab/engine/bearing.h"
+#include "srblab/engine/speed_profile.h"
 
 namespace srblab::engine {
 
@@ -81,16 +85,21 @@ struct CageSpeedStatistics {
   double spread = 0;  // standard deviation of ω_c over the window's grid points, in rad/s
 };
 
-// The bearing's pose over time: constant ring speeds, the cage angle the integral of its speed.
-// Without slip PoseAt(t) is PoseAtTime(g, speeds, t) exactly.
+// The bearing's pose over time: ring speeds constant, or the inner ring's from a speed profile;
+// the cage angle the integral of its speed. Without slip and profile PoseAt(t) is
+// PoseAtTime(g, speeds, t) exactly.
 class BearingMotion {
  public:
   // The slip's random walk is drawn on [0, end_time] (s); beyond, the cage keeps its last speed.
+  // inner_speed, when given, replaces speeds.inner: the inner ring follows the profile. With a
+  // slip walk the cage speed ω_c,kin(t)(1 − s(t)) is then linear between the walk's grid points
+  // (τ/16 apart), a second-order approximation of the product.
   // @throws InvalidParameter as ValidateCageSlip(slip, end_time).
   BearingMotion(const BearingGeometry& g, const RingSpeeds& speeds, const CageSlip& slip = {},
-                double end_time = 0);
+                double end_time = 0, std::optional<SpeedProfile> inner_speed = std::nullopt);
 
   BearingPose PoseAt(double t) const {
+    if (inner_speed_) return PoseOnProfile(t);
     const double cage = steps_.empty() ? cage_speed_ * t : CageAngleOnGrid(t);
     return {.cage_angle = cage,
             .inner_ring_angle = speeds_.inner * t,
@@ -98,15 +107,26 @@ class BearingMotion {
   }
   double CageSpeedAt(double t) const;                         // ω_c(t), in rad/s
   double kinematic_cage_speed() const { return kinematic_; }  // ω_c without slip, in rad/s
-  // True when the cage speed varies (a slip with a spread); else it is constant_cage_speed().
-  bool HasVaryingCageSpeed() const { return !steps_.empty(); }
+  // Mean kinematic (unslipped) cage speed over [t0, t1], in rad/s: kinematic_cage_speed()
+  // without a profile.
+  double KinematicCageSpeedOver(double t0, double t1) const;
+  // True when the cage speed varies (a slip with a spread, or a speed profile); else it is
+  // constant_cage_speed().
+  bool HasVaryingCageSpeed() const { return !steps_.empty() || inner_speed_.has_value(); }
   double constant_cage_speed() const { return cage_speed_; }  // in rad/s
   CageSpeedStatistics CageSpeedOver(double t0, double t1) const;
+  const std::optional<SpeedProfile>& inner_speed() const { return inner_speed_; }
 
  private:
   double CageAngleOnGrid(double t) const;
+  BearingPose PoseOnProfile(double t) const;
+  // ω_c without slip at t, in rad/s.
+  double KinematicCageSpeedAt(double t) const;
 
   RingSpeeds speeds_;
+  std::optional<SpeedProfile> inner_speed_;
+  double gamma_ = 0;      // γ of the geometry
+  double slip_mean_ = 0;  // s̄
   double kinematic_ = 0;
   double cage_speed_ = 0;           // ω_c (1 − s̄): the constant speed when there is no walk
   double step_ = 0;                 // Δt of the walk's grid, in s
