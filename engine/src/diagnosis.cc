@@ -4,6 +4,8 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 #include "internal/prewhitening_detail.h"
 #include "internal/signal_checks.h"
 #include "srblab/engine/errors.h"
+#include "srblab/engine/order_tracking.h"
 
 namespace srblab::engine {
 
@@ -137,7 +140,8 @@ Verdict VerdictOf(FaultType t) {
   return Verdict::kInconclusive;
 }
 
-void Decide(Diagnosis& d) {
+// The verdict and summary of d; its family frequencies are in `unit` ("Hz", or "orders").
+void Decide(Diagnosis& d, const std::string& unit = "Hz") {
   const std::vector<FaultFamily> faults = d.Faults();
   std::ostringstream os;
   if (!faults.empty()) {
@@ -150,15 +154,15 @@ void Decide(Diagnosis& d) {
     std::snprintf(slip, sizeof slip, "%+.1f", 100 * top.slip);
     std::string w = Words(top.type);
     w[0] = static_cast<char>(std::toupper(w[0]));
-    os << w << " fault: " << FundamentalName(top.type) << " family at " << Hz(top.found_hz)
-       << " Hz (kinematic " << Hz(top.kinematic_hz) << " Hz, slip " << slip << " %), "
-       << top.harmonics.size() << " harmonics";
+    os << w << " fault: " << FundamentalName(top.type) << " family at " << Hz(top.found_hz) << " "
+       << unit << " (kinematic " << Hz(top.kinematic_hz) << " " << unit << ", slip " << slip
+       << " %), " << top.harmonics.size() << " harmonics";
     if (!top.sidebands.empty()) os << " and " << top.sidebands.size() << " sidebands";
     os << " up to " << static_cast<int>(std::lround(strongest)) << " dB above background, score "
        << static_cast<int>(std::lround(top.score));
     for (size_t i = 1; i < faults.size(); ++i) {
-      os << "; also " << Words(faults[i].type) << " at " << Hz(faults[i].found_hz) << " Hz (score "
-         << static_cast<int>(std::lround(faults[i].score)) << ")";
+      os << "; also " << Words(faults[i].type) << " at " << Hz(faults[i].found_hz) << " " << unit
+         << " (score " << static_cast<int>(std::lround(faults[i].score)) << ")";
     }
     os << "; " << BandWords(d.band) << ".";
     d.summary = os.str();
@@ -174,16 +178,17 @@ void Decide(Diagnosis& d) {
   }
   if (weak) {
     d.verdict = Verdict::kInconclusive;
-    os << "Inconclusive: " << Words(weak->type) << " lines near " << Hz(weak->found_hz)
-       << " Hz stand above the background (score " << Hz(weak->score) << ") but are not a fault's"
+    os << "Inconclusive: " << Words(weak->type) << " lines near " << Hz(weak->found_hz) << " "
+       << unit << " stand above the background (score " << Hz(weak->score)
+       << ") but are not a fault's"
        << " comb (" << weak->harmonics.size() << " harmonics, " << weak->sidebands.size()
        << " sidebands found); " << BandWords(d.band) << ".";
   } else if (untestable) {
     d.verdict = Verdict::kInconclusive;
     os << "Inconclusive: the record or band cannot resolve the " << Words(untestable->type)
        << " family (" << FundamentalName(untestable->type) << " " << Hz(untestable->kinematic_hz)
-       << " Hz, resolution " << Hz(d.envelope_spectrum.resolution_hz) << " Hz); "
-       << BandWords(d.band) << ".";
+       << " " << unit << ", resolution " << Hz(d.envelope_spectrum.resolution_hz) << " " << unit
+       << "); " << BandWords(d.band) << ".";
   } else {
     d.verdict = Verdict::kHealthy;
     const FaultFamily& best = d.families.front();
@@ -218,11 +223,11 @@ class BandPower {
 // The kurtogram of the prewhitened record and the demodulation band: the request's, else the
 // band of largest spectral kurtosis among the usable ones (kMinHarmonicsInBand wide, starting
 // above the families, holding at least kMinBandPower of the raw record).
-void ChooseBand(const DiagnosisSpec& spec, const HalfSpectrum& x, const BandPower& raw_power,
-                Diagnosis& d) {
+// f: the frequencies the band must show (the highest speed's when order tracking).
+void ChooseBand(const DiagnosisSpec& spec, const CharacteristicFrequencies& f,
+                const HalfSpectrum& x, const BandPower& raw_power, Diagnosis& d) {
   const double min_width =
-      kMinHarmonicsInBand * HighestFundamental(spec.frequencies) * (1 + spec.slip_band) +
-      spec.frequencies.shaft_hz;
+      kMinHarmonicsInBand * HighestFundamental(f) * (1 + spec.slip_band) + f.shaft_hz;
   // Rows down to one level below the finest one still min_width wide (so the 1/3 level under
   // it is there too), as deep as the record allows.
   int level = 0;
@@ -258,6 +263,97 @@ void ChooseBand(const DiagnosisSpec& spec, const HalfSpectrum& x, const BandPowe
   }
 }
 
+// |z|² is computed on this many times the points its band needs, so that linear interpolation
+// between them (at the instants the target angles are reached) follows the band-limited
+// envelope: the interpolation error falls as the square of the oversampling.
+constexpr int kEnvelopeOversampling = 4;
+// Angle samples per the highest order the envelope holds at the slowest speed: 2 for Nyquist
+// and 25 % to spare for the interpolation's roll-off.
+constexpr double kAngleSamplesPerOrder = 2.5;
+
+void ValidateShaftAngle(const DiagnosisSpec& spec) {
+  const std::vector<double>& a = spec.shaft_angle;
+  if (a.size() != spec.signal.size()) {
+    RefuseParameter("shaft_angle", static_cast<double>(a.size()),
+                    "angles given: one per sample of the signal (" +
+                        std::to_string(spec.signal.size()) + ") is needed");
+  }
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) || (i > 0 && !(a[i] > a[i - 1]))) {
+      RefuseParameter(IndexedName("shaft_angle", i), a[i],
+                      "must be finite and increase: the shaft must turn, one way, throughout");
+    }
+  }
+  const double revolutions = (a.back() - a.front()) / (2 * std::numbers::pi);
+  if (!(revolutions >= kMinOrderRevolutions)) {
+    RefuseParameter("shaft_angle", revolutions,
+                    "revolutions in the record: order tracking needs at least 8");
+  }
+}
+
+// e's content above cutoff_hz removed (FFT-domain low-pass: the real part of the analytic signal
+// of the bins below the cutoff, the mean removed as the SES removes it anyway).
+void LowPass(std::vector<double>& e, double rate, double cutoff_hz) {
+  const HalfSpectrum f = internal::ForwardHalfSpectrum(e, rate);
+  int lo = 0, hi = 0;
+  internal::BandBins(f, 0, cutoff_hz, &lo, &hi);
+  const std::vector<std::complex<double>> z =
+      internal::BandEnvelope(f, lo, hi, static_cast<int>(e.size()));
+  for (size_t j = 0; j < e.size(); ++j) e[j] = z[j].real();
+}
+
+OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x, int lo, int hi,
+                                const DemodulationBand& band) {
+  OrderDiagnosis o;
+  const std::vector<double>& theta = spec.shaft_angle;
+  const double fs = spec.sample_rate, turn = 2 * std::numbers::pi;
+  o.min_shaft_hz = std::numeric_limits<double>::infinity();
+  for (size_t i = 1; i < theta.size(); ++i) {
+    const double f = (theta[i] - theta[i - 1]) * fs / turn;
+    o.min_shaft_hz = std::min(o.min_shaft_hz, f);
+    o.max_shaft_hz = std::max(o.max_shaft_hz, f);
+  }
+  o.mean_shaft_hz = (theta.back() - theta.front()) * fs / (turn * (theta.size() - 1));
+  // The band's squared envelope in time, where the resonance it demodulates is fixed.
+  const int m = internal::SmoothFftSize(kEnvelopeOversampling * 2 * (hi - lo));
+  const std::vector<std::complex<double>> z = internal::BandEnvelope(x, lo, hi, m);
+  std::vector<double> e(m);
+  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
+  const double rate = fs * m / x.n, width_hz = (hi - lo) * fs / x.n;
+  o.revolutions = (theta.back() - theta.front()) / turn;
+  // |z|² holds frequencies up to the band's width: at the slowest speed, width / f_min orders.
+  double per_revolution = kAngleSamplesPerOrder * width_hz / o.min_shaft_hz;
+  if (per_revolution * o.revolutions > kMaxAngleSamples) {
+    per_revolution = kMaxAngleSamples / o.revolutions;
+    LowPass(e, rate, per_revolution * o.min_shaft_hz / kAngleSamplesPerOrder);
+  }
+  const AngleDomainSignal a = ResampleToAngle(e, rate, theta, fs, per_revolution);
+  o.samples_per_revolution = per_revolution;
+  o.envelope_spectrum = CalcAmplitudeSpectrum(a.samples, per_revolution, Window::kHann);
+  const CharacteristicFrequencies& f = spec.frequencies;
+  o.orders = {.shaft_hz = 1,
+              .ftf_hz = f.ftf_hz / f.shaft_hz,
+              .bpfo_hz = f.bpfo_hz / f.shaft_hz,
+              .bpfi_hz = f.bpfi_hz / f.shaft_hz,
+              .bsf_hz = f.bsf_hz / f.shaft_hz};
+  FamilyFitOptions options;
+  options.slip_band = spec.slip_band;
+  options.max_frequency_hz = width_hz / o.max_shaft_hz;  // lines the band holds at every speed
+  FamilyFit fit = FitFaultFamilies(o.envelope_spectrum, o.orders, options);
+  Diagnosis od;
+  od.families = std::move(fit.families);
+  od.envelope_spectrum = o.envelope_spectrum;
+  od.band = band;
+  Decide(od, "orders");
+  o.families = std::move(od.families);
+  o.background = std::move(fit.background);
+  o.shaft_order = fit.shaft_hz;
+  o.verdict = od.verdict;
+  o.summary = "Order tracked (" + Hz(o.min_shaft_hz * 60) + "-" + Hz(o.max_shaft_hz * 60) +
+              " rpm): " + od.summary;
+  return o;
+}
+
 }  // namespace
 
 const char* ToString(Verdict verdict) {
@@ -288,6 +384,8 @@ std::vector<FaultFamily> Diagnosis::Faults() const {
 
 Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   Validate(spec);
+  const bool tracked = !spec.shaft_angle.empty();
+  if (tracked) ValidateShaftAngle(spec);
   Diagnosis d;
   d.prewhitening = spec.prewhitening;
   HalfSpectrum x = internal::ForwardHalfSpectrum(spec.signal, spec.sample_rate, kEndTaper);
@@ -298,7 +396,20 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
     d.ar_order = ChooseArOrder(spec.signal, ArMaxOrder(spec));
     internal::ArFilterBins(x, FitArModel(spec.signal, d.ar_order));
   }
-  ChooseBand(spec, x, raw_power, d);
+  CharacteristicFrequencies band_frequencies = spec.frequencies;
+  if (tracked) {  // the band must show the families at the record's highest speed
+    const std::vector<double>& a = spec.shaft_angle;
+    double fastest = 0;
+    for (size_t i = 1; i < a.size(); ++i) fastest = std::max(fastest, a[i] - a[i - 1]);
+    const double scale =
+        fastest * spec.sample_rate / (2 * std::numbers::pi) / spec.frequencies.shaft_hz;
+    for (double* v :
+         {&band_frequencies.shaft_hz, &band_frequencies.ftf_hz, &band_frequencies.bpfo_hz,
+          &band_frequencies.bpfi_hz, &band_frequencies.bsf_hz}) {
+      *v *= std::max(1.0, scale);
+    }
+  }
+  ChooseBand(spec, band_frequencies, x, raw_power, d);
   int lo = 0, hi = 0;
   internal::BandBins(x, d.band.low_hz, d.band.high_hz, &lo, &hi);
   if (!d.band.from_kurtogram) {
@@ -315,6 +426,11 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   d.background = std::move(fit.background);
   d.shaft_hz = fit.shaft_hz;
   Decide(d);
+  if (tracked) {
+    d.orders = DiagnoseInOrders(spec, x, lo, hi, d.band);
+    d.verdict = d.orders->verdict;
+    d.summary = d.orders->summary;
+  }
   return d;
 }
 

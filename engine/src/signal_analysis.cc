@@ -62,7 +62,13 @@ EnvelopeBand ResolveEnvelopeBand(const EnvelopeBandSpec& band, const Characteris
 SignalAnalysis AnalyzeSignal(const SignalAnalysisSpec& spec) {
   SignalAnalysis out;
   const double fs = spec.sample_rate;
-  out.frequencies = CalcCharacteristicFrequencies(spec.bearing, spec.speeds);
+  RingSpeeds speeds = spec.speeds;
+  if (spec.shaft_angle.size() >= 2) {
+    const double n = static_cast<double>(spec.shaft_angle.size());
+    speeds.inner =
+        speeds.outer + (spec.shaft_angle.back() - spec.shaft_angle.front()) * fs / (n - 1);
+  }
+  out.frequencies = CalcCharacteristicFrequencies(spec.bearing, speeds);
   out.spectrum = CalcAmplitudeSpectrum(spec.signal, fs, spec.window);
   out.statistics = CalcStatistics(spec.signal);
   DiagnosisSpec diagnosis{.signal = spec.signal,
@@ -70,7 +76,8 @@ SignalAnalysis AnalyzeSignal(const SignalAnalysisSpec& spec) {
                           .frequencies = out.frequencies,
                           .band = spec.band,
                           .prewhitening = spec.prewhitening,
-                          .slip_band = spec.slip_band};
+                          .slip_band = spec.slip_band,
+                          .shaft_angle = spec.shaft_angle};
   out.diagnosis = DiagnoseSignal(diagnosis);
   out.found_frequencies = FoundFrequencies(out.diagnosis, out.frequencies);
   PeakOptions peaks = spec.peaks;

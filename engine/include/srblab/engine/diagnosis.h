@@ -5,7 +5,10 @@
 //      kurtosis (kurtogram.h) among bands wide enough to show the fault families;
 //   3. the squared envelope spectrum (SES) of that band;
 //   4. the slip-aware fault families in the SES (fault_families.h);
-//   5. the verdict and a one-line summary.
+//   5. the verdict and a one-line summary;
+//   6. with the shaft angle of every sample (order tracking, order_tracking.h): the band's squared
+//      envelope resampled to uniform shaft angle, its order spectrum, the same family search in
+//      orders, and the verdict from it (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §2).
 #pragma once
 
 #include <optional>
@@ -55,6 +58,27 @@ struct DiagnosisSpec {
   std::optional<FrequencyBand> band;  // demodulation band override; else the kurtogram's
   Prewhitening prewhitening = Prewhitening::kCepstral;
   double slip_band = 0.03;  // each fundamental is searched within ± this fraction
+  // θ(t_i) of the shaft at every sample (rad, increasing), for order tracking; empty: none.
+  // `frequencies` are then those of the record's mean speed.
+  std::vector<double> shaft_angle;
+};
+
+// Fewest shaft revolutions an order-tracked record must span.
+inline constexpr double kMinOrderRevolutions = 8;
+
+// The diagnosis in orders: every frequency_hz / kinematic_hz / found_hz below is in orders of the
+// shaft speed (multiples of f_R per revolution).
+struct OrderDiagnosis {
+  double samples_per_revolution = 0;
+  double revolutions = 0;
+  double min_shaft_hz = 0, max_shaft_hz = 0, mean_shaft_hz = 0;  // over the record, in Hz
+  CharacteristicFrequencies orders;  // the kinematic orders (shaft_hz = 1)
+  Spectrum envelope_spectrum;        // envelope order spectrum; resolution 1 / revolutions
+  std::vector<double> background;    // its running median
+  std::vector<FaultFamily> families;
+  double shaft_order = 0;  // f_R as fitted on it (≈ 1)
+  Verdict verdict = Verdict::kInconclusive;
+  std::string summary;
 };
 
 struct Diagnosis {
@@ -68,13 +92,17 @@ struct Diagnosis {
   Prewhitening prewhitening = Prewhitening::kNone;
   int ar_order = 0;     // the AR model's order (autoregressive prewhitening)
   std::string summary;  // one line for a person
+  // With a shaft angle: the analysis in orders; verdict and summary are then its own.
+  std::optional<OrderDiagnosis> orders;
 
   // The families that stand clear (FamilyStatus::kClear), largest score first.
   std::vector<FaultFamily> Faults() const;
 };
 
 // @throws InvalidParameter (engine/errors.h) naming the field: frequencies not positive, a band
-//   outside [0, sample_rate/2] or narrower than 2 bins, a slip_band outside [0, 0.2];
+//   outside [0, sample_rate/2] or narrower than 2 bins, a slip_band outside [0, 0.2]; a
+//   shaft_angle ("shaft_angle") not of the signal's length, not finite, not increasing or
+//   spanning fewer than kMinOrderRevolutions;
 //   std::invalid_argument for a signal too short (< kMinDiagnosisSamples) or not finite, or a
 //   sample rate not positive.
 Diagnosis DiagnoseSignal(const DiagnosisSpec& spec);

@@ -55,6 +55,10 @@ struct SignalAnalysisSpec {
   std::optional<FrequencyBand> band;
   Prewhitening prewhitening = Prewhitening::kCepstral;
   double slip_band = 0.03;
+  // The shaft's angle θ(t_i) at every sample (rad), for order tracking (diagnosis.h); empty:
+  // none. Given, the inner ring's speed is the record's mean, (θ_end − θ_0) / T, relative to
+  // the outer ring's speeds.outer.
+  std::vector<double> shaft_angle;
   // Peak search in the spectrum and in the squared envelope spectrum; `found` is ignored: the
   // labels are built on the diagnosis's found fundamentals.
   PeakOptions peaks;
