@@ -8,11 +8,13 @@
 #include "internal/convert.h"
 #include "internal/diagnosis_json.h"
 #include "internal/figures.h"
+#include "internal/order_tracking_json.h"
 #include "internal/routes.h"
 #include "internal/schema.h"
 #include "internal/signal_source.h"
 #include "internal/spectra_json.h"
 #include "srblab/api/units.h"
+#include "srblab/engine/errors.h"
 #include "srblab/engine/signal_analysis.h"
 
 namespace srblab::api::internal {
@@ -21,8 +23,8 @@ using nlohmann::json;
 
 namespace {
 
-const std::vector<std::string> kTrimmable = {"signal", "spectrum", "envelope_spectrum",
-                                             "kurtogram"};
+const std::vector<std::string> kTrimmable = {"signal", "spectrum", "envelope_spectrum", "kurtogram",
+                                             "envelope_order_spectrum"};
 constexpr int kDefaultMaxPeaks = 12;
 // The slip band: rolling elements slip a few per cent (docs/DIAGNOSIS.md, thresholds); the
 // engine searches at most ± 20 %.
@@ -90,6 +92,7 @@ json DiagnoseSchema() {
   props["window"]["default"] = engine::ToString(engine::Window::kHann);
   props["window"]["description"] = "spectral window (Hann suits measured, non-periodic records)";
   props.update(SpeedFieldsSchema());
+  props.update(OrderTrackingFieldsSchema());
   return {{"type", "object"}, {"properties", props}, {"required", {"signal"}}};
 }
 
@@ -131,6 +134,7 @@ void CheckBand(const json& request) {
 json CompleteDiagnose(json j) {
   j["bearing"] = CompleteBearing(j["bearing"], "bearing");
   CheckBand(j);
+  CheckOrderTracking(j);
   return j;
 }
 
@@ -148,6 +152,7 @@ engine::SignalAnalysisSpec SignalAnalysisSpecFromJson(const json& request) {
   spec.prewhitening = PrewhiteningFromJson(request);
   spec.slip_band = units::PercentToFraction(request["slip_band_percent"].get<double>());
   spec.peaks.max_peaks = request["max_peaks"].get<int>();
+  spec.shaft_angle = ShaftAngleFromJson(request);
   return spec;
 }
 
@@ -163,7 +168,16 @@ json StatisticsToJson(const engine::SignalStatistics& s) {
 
 json ComputeDiagnose(const json& request, const JobControl&) {
   const engine::SignalAnalysisSpec spec = SignalAnalysisSpecFromJson(request);
-  const engine::SignalAnalysis a = engine::AnalyzeSignal(spec);
+  const std::string tracking = OrderTrackingSource(request);
+  const engine::SignalAnalysis a = [&] {
+    try {
+      return engine::AnalyzeSignal(spec);
+    } catch (const engine::InvalidParameter& e) {
+      // The shaft angle is built from the tracking field: a refusal of it is that field's.
+      if (e.parameter().rfind("shaft_angle", 0) != 0) throw;
+      throw ApiError(422, "model_refused", tracking + ": " + e.what(), tracking);
+    }
+  }();
   const std::vector<double>& x = spec.signal;
   const double fs = spec.sample_rate;
   json t = json::array();
@@ -189,6 +203,10 @@ json ComputeDiagnose(const json& request, const JobControl&) {
               {"peaks", PeaksToJson(a.peaks, "amplitude")},
               {"envelope_peaks", PeaksToJson(a.envelope_peaks, "amplitude")}};
   if (request.contains("source")) out["source"] = request["source"];
+  if (a.diagnosis.orders) {
+    out["diagnosis"]["order_tracking"] = OrderDiagnosisToJson(*a.diagnosis.orders, tracking);
+    out["envelope_order_spectrum"] = EnvelopeOrderSpectrumToJson(*a.diagnosis.orders);
+  }
   return out;
 }
 
@@ -294,13 +312,15 @@ RouteImpl MakeDiagnoseRoute() {
   r.plots = {{"envelope_spectrum", SquaredEnvelopeSpectrumFigure},
              {"kurtogram", KurtogramFigure},
              {"spectrum", SpectrumFigure},
-             {"signal", SignalFigure}};
+             {"signal", SignalFigure},
+             {"envelope_order_spectrum", EnvelopeOrderSpectrumFigure, "envelope_order_spectrum"}};
   r.tables = {{"spectrum", SpectrumCsv},
               {"envelope_spectrum", EnvelopeSpectrumCsv},
               {"kurtogram", KurtogramCsv},
               {"peaks", PeaksTableCsv},
               {"envelope_peaks", EnvelopePeaksTableCsv},
-              {"family_lines", FamilyLinesCsv}};
+              {"family_lines", FamilyLinesCsv},
+              {"envelope_order_spectrum", EnvelopeOrderSpectrumCsv, "envelope_order_spectrum"}};
   return r;
 }
 

@@ -173,9 +173,13 @@ json TrimResult(const std::string& route, const json& result, const json& normal
 
 namespace {
 
-std::vector<std::string> OfferedPlots(const internal::RouteImpl& impl) {
+std::vector<std::string> OfferedPlots(const internal::RouteImpl& impl, const json& result) {
   std::vector<std::string> names;
-  for (const auto& plot : impl.plots) names.push_back(plot.name);
+  for (const auto& plot : impl.plots) {
+    if (plot.requires_field.empty() || result.contains(plot.requires_field)) {
+      names.push_back(plot.name);
+    }
+  }
   return names;
 }
 
@@ -224,8 +228,8 @@ auto ReadStored(const json& result, const std::string& name, Build build) {
 
 }  // namespace
 
-std::vector<std::string> PlotNames(const std::string& route, const json& /*result*/) {
-  return OfferedPlots(internal::FindRouteImpl(route));
+std::vector<std::string> PlotNames(const std::string& route, const json& result) {
+  return OfferedPlots(internal::FindRouteImpl(route), result);
 }
 
 std::vector<std::string> DataNames(const std::string& route, const json& result) {
@@ -234,7 +238,7 @@ std::vector<std::string> DataNames(const std::string& route, const json& result)
 
 render::Figure BuildPlot(const std::string& route, const json& result, const std::string& name) {
   const internal::RouteImpl& impl = internal::FindRouteImpl(route);
-  const auto& plot = FindOffered(impl.plots, OfferedPlots(impl), name, "plot");
+  const auto& plot = FindOffered(impl.plots, OfferedPlots(impl, result), name, "plot");
   return ReadStored(result, name, plot.build);
 }
 

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "srblab/api/service.h"
 
@@ -235,6 +238,96 @@ AudioSignal ReadAudioSignal(const std::string& body, MediaType type, int channel
   return out;
 }
 
+namespace {
+
+// fields[name] as a 0-based channel index (erased from fields), or fallback when absent; −1 for
+// an index no file has (refused by the reader, naming the field).
+int ChannelField(json& fields, const char* name, const char* what, int fallback) {
+  if (!fields.contains(name)) return fallback;
+  const json& c = fields[name];
+  if (!c.is_number_integer() && !c.is_number_unsigned()) {
+    throw ApiError(400, "wrong_type",
+                   std::string(name) + ": expected the 0-based index of one channel of the " +
+                       what + ", got " + c.dump(),
+                   name);
+  }
+  const long long v = c.get<long long>();
+  fields.erase(name);
+  return v < 0 || v > 1 << 20 ? -1 : static_cast<int>(v);
+}
+
+// Columns of a CSV body of numbers separated by ',', ';' or tabs (a header line allowed), for a
+// record with a tachometer column. @throws ApiError 400 naming the line that does not parse.
+std::vector<std::vector<double>> ParseCsvColumns(const std::string& body) {
+  std::vector<std::vector<double>> columns;
+  std::size_t start = 0, line_number = 0;
+  while (start < body.size()) {
+    std::size_t end = body.find('\n', start);
+    if (end == std::string::npos) end = body.size();
+    std::string line = body.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    std::vector<double> row;
+    bool numbers = true;
+    std::size_t from = 0;
+    while (from <= line.size()) {
+      std::size_t to = line.find_first_of(",;\t", from);
+      if (to == std::string::npos) to = line.size();
+      std::string cell = line.substr(from, to - from);
+      cell.erase(0, cell.find_first_not_of(" "));
+      cell.erase(cell.find_last_not_of(" ") + 1);
+      char* parsed = nullptr;
+      const double v = std::strtod(cell.c_str(), &parsed);
+      if (cell.empty() || parsed != cell.c_str() + cell.size() || !std::isfinite(v))
+        numbers = false;
+      row.push_back(v);
+      from = to + 1;
+    }
+    if (!numbers && columns.empty() && line_number == 1) continue;  // a header line
+    if (!numbers || (!columns.empty() && row.size() != columns.size())) {
+      throw ApiError(400, "bad_csv",
+                     "line " + std::to_string(line_number) +
+                         ": expected as many finite numbers as the first row's columns",
+                     "signal");
+    }
+    if (columns.empty()) columns.resize(row.size());
+    if (columns[0].size() >= Limits::kMaxArrayLength) {
+      throw ApiError(413, "too_many_items",
+                     "signal longer than " + std::to_string(Limits::kMaxArrayLength) + " samples",
+                     "signal");
+    }
+    for (std::size_t c = 0; c < row.size(); ++c) columns[c].push_back(row[c]);
+  }
+  return columns;
+}
+
+// A CSV record with a tachometer column: the signal is column `channel` (default: the last
+// column that is not the tachometer).
+json CsvRequestWithTachometer(const std::string& body, json fields) {
+  const int tachometer = ChannelField(fields, "tachometer_channel", "CSV body", -1);
+  const std::vector<std::vector<double>> columns = ParseCsvColumns(body);
+  const int count = static_cast<int>(columns.size());
+  int last = count - 1;
+  if (last == tachometer) --last;
+  const int signal = ChannelField(fields, "channel", "CSV body", last);
+  for (const auto& [index, name] :
+       {std::pair{tachometer, "tachometer_channel"}, std::pair{signal, "channel"}}) {
+    if (index < 0 || index >= count) {
+      throw ApiError(
+          400, "out_of_range",
+          std::string(name) + ": not a column of this CSV body, which has " + std::to_string(count),
+          name);
+    }
+  }
+  fields["signal"] = columns[signal];
+  fields["tachometer"] = columns[tachometer];
+  return fields;
+}
+
+}  // namespace
+
 json SignalRequestFromBody(MediaType type, const std::string& body, json fields) {
   if (!fields.is_object()) fields = json::object();
   if (type == MediaType::kCsv) {
@@ -246,26 +339,26 @@ json SignalRequestFromBody(MediaType type, const std::string& body, json fields)
                          (head == "RIFF" ? "audio/wav" : "audio/flac") + "'",
                      "signal");
     }
+    if (fields.contains("tachometer_channel")) return CsvRequestWithTachometer(body, fields);
     fields["signal"] = ParseCsvSignal(body);
     return fields;
   }
   if (type != MediaType::kWav && type != MediaType::kFlac) {
     throw ApiError(415, "unsupported_media_type", "not a signal media type", "");
   }
-  int channel = 0;
-  if (fields.contains("channel")) {
-    const json& c = fields["channel"];
-    if (!c.is_number_integer() && !c.is_number_unsigned()) {
-      throw ApiError(400, "wrong_type",
-                     "channel: expected the 0-based index of one channel of the " +
-                         std::string(TypeName(type)) + " file, got " + c.dump(),
-                     "channel");
-    }
-    const long long v = c.get<long long>();
-    channel = v < 0 || v > 1 << 20 ? -1 : static_cast<int>(v);
-    fields.erase("channel");
-  }
+  const std::string what = std::string(TypeName(type)) + " file";
+  const int channel = ChannelField(fields, "channel", what.c_str(), 0);
+  const int tachometer = ChannelField(fields, "tachometer_channel", what.c_str(), -2);
   AudioSignal audio = ReadAudioSignal(body, type, channel);
+  if (tachometer != -2) {
+    try {
+      fields["tachometer"] = ReadAudioSignal(body, type, tachometer).samples;
+    } catch (const ApiError& e) {
+      if (e.field() != "channel") throw;
+      throw ApiError(e.status(), e.code(), std::string("tachometer_") + e.what(),
+                     "tachometer_channel");
+    }
+  }
   if (fields.contains("sample_rate_hz")) {
     const json& rate = fields["sample_rate_hz"];
     if (!rate.is_number() || rate.get<double>() != audio.sample_rate_hz) {

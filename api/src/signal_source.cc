@@ -6,6 +6,8 @@
 #include <string>
 
 #include "internal/result_view.h"
+#include "internal/speed_profile_json.h"
+#include "srblab/api/units.h"
 
 namespace srblab::api::internal {
 
@@ -24,7 +26,7 @@ struct SourceChannel {
   double sample_rate_hz;
   std::string unit;
   json bearing;  // the bearing the signal was simulated (or recorded) on
-  json speeds;   // {speed_rpm[, outer_speed_rpm]}
+  json speeds;   // {speed_rpm[, outer_speed_rpm][, speed_profile]}
 };
 
 [[noreturn]] void UnknownChannel(const std::string& route, const std::string& channel,
@@ -43,6 +45,20 @@ json SpeedsOf(const ResultView& request) {
   return speeds;
 }
 
+// The run's speed profile seen from its record's first sample at `start` (s) on the run's clock:
+// a table from there on (the profile is linear between points, so this is exact).
+json ProfileFrom(const json& request, double start) {
+  const std::optional<engine::SpeedProfile> profile = SpeedProfileFromJson(request);
+  json points = json::array();
+  points.push_back({{"time_s", 0.0}, {"rpm", units::RadSToRpm(profile->SpeedAt(start))}});
+  for (const engine::SpeedPoint& p : profile->points()) {
+    if (p.time > start) {
+      points.push_back({{"time_s", p.time - start}, {"rpm", units::RadSToRpm(p.speed)}});
+    }
+  }
+  return {{"points", points}};
+}
+
 SourceChannel ForceProfileChannel(const StoredRun& run, const std::string& channel) {
   static const std::regex kChannel(R"(force\.([xyz]))");
   std::smatch m;
@@ -50,8 +66,10 @@ SourceChannel ForceProfileChannel(const StoredRun& run, const std::string& chann
     UnknownChannel(run.route, channel, "force.x, force.y, force.z");
   }
   const ResultView request(run.request, "request"), result(run.result, "result");
+  json speeds = SpeedsOf(request);
+  if (run.request.contains("speed_profile")) speeds["speed_profile"] = ProfileFrom(run.request, 0);
   return {result["force"][m[1].str() + "_N"], request["sample_rate_hz"].Number(), "N",
-          request["bearing"].json(), SpeedsOf(request)};
+          request["bearing"].json(), speeds};
 }
 
 SourceChannel TransientChannel(const StoredRun& run, const std::string& channel) {
@@ -82,14 +100,19 @@ SourceChannel TransientChannel(const StoredRun& run, const std::string& channel)
   return {result["signals"]["bearings"][k][quantity->name][m[3].str() + "_" + quantity->key_unit],
           result["sample_rate_hz"].Number(), quantity->unit,
           request["bearings"][k]["bearing"].json(),
-          json{{"speed_rpm", request["speed_rpm"].Number()}}};
+          run.request.contains("speed_profile")
+              ? json{{"speed_rpm", request["speed_rpm"].Number()},
+                     {"speed_profile", ProfileFrom(run.request, request["run_in_s"].Number())}}
+              : json{{"speed_rpm", request["speed_rpm"].Number()}}};
 }
 
 SourceChannel DiagnoseChannel(const StoredRun& run, const std::string& channel) {
   if (channel != "signal") UnknownChannel(run.route, channel, "signal");
   const ResultView request(run.request, "request"), result(run.result, "result");
+  json speeds = SpeedsOf(request);
+  if (run.request.contains("speed_profile")) speeds["speed_profile"] = run.request["speed_profile"];
   return {result["signal"]["value"], request["sample_rate_hz"].Number(),
-          request["signal_unit"].String(), request["bearing"].json(), SpeedsOf(request)};
+          request["signal_unit"].String(), request["bearing"].json(), speeds};
 }
 
 std::string DefaultChannel(const std::string& route) {
@@ -222,6 +245,8 @@ std::optional<json> ResolveSignalSource(const json& body, const RunLookup& runs)
   if (!out.contains("signal_unit")) out["signal_unit"] = c.unit;
   if (!out.contains("bearing")) out["bearing"] = c.bearing;
   for (auto it = c.speeds.begin(); it != c.speeds.end(); ++it) {
+    // A tachometer the request sends tracks the orders instead of the run's profile.
+    if (it.key() == "speed_profile" && out.contains("tachometer")) continue;
     if (!out.contains(it.key())) out[it.key()] = it.value();
   }
   out["source"] = {{"run_id", run_id}, {"channel", channel}};

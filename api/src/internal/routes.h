@@ -15,9 +15,11 @@
 namespace srblab::api::internal {
 
 // A plot a route's results offer: its name and the function that draws it from a stored result.
+// A plot of an optional result field is offered only when the result has that (top-level) field.
 struct PlotBuilder {
   std::string name;
   render::Figure (*build)(const ResultView& result);
+  std::string requires_field = "";
 };
 
 // A CSV table a route's results offer. A table of an optional result field is offered only
