@@ -148,6 +148,24 @@ std::string SesUnit(const ResultView& result) {
   return "(" + unit + ")²";
 }
 
+// The spall size, or why not: {"estimated", "refusal", "reason"[, "race", "length_mm",
+// "uncertainty_mm", "event_separation_ms", "surface_speed_m_per_s", "pair_correlation",
+// "band_hz"]}.
+json SpallSizeToJson(const engine::SpallSizeEstimate& s) {
+  json out = {{"estimated", s.IsEstimated()},
+              {"refusal", s.IsEstimated() ? json(nullptr) : json(engine::ToString(s.refusal))},
+              {"reason", s.reason}};
+  if (!s.IsEstimated()) return out;
+  out["race"] = engine::ToString(s.race);
+  out["length_mm"] = units::MToMm(s.length);
+  out["uncertainty_mm"] = units::MToMm(s.uncertainty);
+  out["event_separation_ms"] = units::SToMs(s.event_separation);
+  out["surface_speed_m_per_s"] = s.surface_speed;
+  out["pair_correlation"] = s.pair_correlation;
+  out["band_hz"] = {s.band_low_hz, s.band_high_hz};
+  return out;
+}
+
 }  // namespace
 
 json DiagnosisToJson(const engine::Diagnosis& d, double slip_band) {
@@ -171,6 +189,7 @@ json DiagnosisToJson(const engine::Diagnosis& d, double slip_band) {
                {{"family_score", engine::kFamilyScoreThreshold},
                 {"line_false_alarm", engine::kLineFalseAlarm}}}};
   if (d.prewhitening == engine::Prewhitening::kAutoregressive) out["ar_order"] = d.ar_order;
+  if (d.spall_size) out["spall_size"] = SpallSizeToJson(*d.spall_size);
   return out;
 }
 

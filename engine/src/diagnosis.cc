@@ -14,6 +14,7 @@
 #include "internal/kurtogram_detail.h"
 #include "internal/prewhitening_detail.h"
 #include "internal/signal_checks.h"
+#include "internal/spall_size_detail.h"
 #include "srblab/engine/errors.h"
 #include "srblab/engine/order_tracking.h"
 
@@ -430,6 +431,9 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
     d.orders = DiagnoseInOrders(spec, x, lo, hi, d.band);
     d.verdict = d.orders->verdict;
     d.summary = d.orders->summary;
+  }
+  if (spec.geometry) {
+    d.spall_size = internal::EstimateSpallSize(x, lo, hi, d, *spec.geometry, tracked);
   }
   return d;
 }

@@ -77,7 +77,8 @@ SignalAnalysis AnalyzeSignal(const SignalAnalysisSpec& spec) {
                           .band = spec.band,
                           .prewhitening = spec.prewhitening,
                           .slip_band = spec.slip_band,
-                          .shaft_angle = spec.shaft_angle};
+                          .shaft_angle = spec.shaft_angle,
+                          .geometry = spec.bearing};
   out.diagnosis = DiagnoseSignal(diagnosis);
   out.found_frequencies = FoundFrequencies(out.diagnosis, out.frequencies);
   PeakOptions peaks = spec.peaks;

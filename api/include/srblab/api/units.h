@@ -15,6 +15,7 @@ inline constexpr double kPascalPerGigapascal = 1e9;
 inline constexpr double kPascalPerMegapascal = 1e6;
 inline constexpr double kDegreesPerTurn = 360;
 inline constexpr double kPercentPerFraction = 100;
+inline constexpr double kSecondPerMillisecond = 1e-3;
 // Factors that whole signals are multiplied by (x_um = x_m · kMicrometrePerMetre). They equal
 // 1 / kMetrePerMicrometre and 1 / kMetrePerMillimetre only to rounding: signals have always been
 // scaled by multiplication and single values by MToUm's division, and each keeps its arithmetic
@@ -34,6 +35,7 @@ inline constexpr double RadSToHz(double rad_s) { return rad_s / kRadPerSecondPer
 inline constexpr double GpaToPa(double gpa) { return gpa * kPascalPerGigapascal; }
 inline constexpr double PaToGpa(double pa) { return pa / kPascalPerGigapascal; }
 inline constexpr double PaToMpa(double pa) { return pa / kPascalPerMegapascal; }
+inline constexpr double SToMs(double s) { return s / kSecondPerMillisecond; }
 inline constexpr double PercentToFraction(double percent) { return percent / kPercentPerFraction; }
 inline constexpr double FractionToPercent(double fraction) {
   return fraction * kPercentPerFraction;

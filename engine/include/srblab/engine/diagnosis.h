@@ -19,6 +19,7 @@
 #include "srblab/engine/kinematics.h"
 #include "srblab/engine/kurtogram.h"
 #include "srblab/engine/prewhitening.h"
+#include "srblab/engine/spall_size.h"
 #include "srblab/engine/spectrum.h"
 
 namespace srblab::engine {
@@ -61,6 +62,8 @@ struct DiagnosisSpec {
   // θ(t_i) of the shaft at every sample (rad, increasing), for order tracking; empty: none.
   // `frequencies` are then those of the record's mean speed.
   std::vector<double> shaft_angle;
+  // The bearing, for the spall size of a race fault (spall_size.h); empty: not estimated.
+  std::optional<BearingGeometry> geometry;
 };
 
 // Fewest shaft revolutions an order-tracked record must span.
@@ -94,6 +97,8 @@ struct Diagnosis {
   std::string summary;  // one line for a person
   // With a shaft angle: the analysis in orders; verdict and summary are then its own.
   std::optional<OrderDiagnosis> orders;
+  // With the spec's geometry: the race spall's length from its entry and exit events, or why not.
+  std::optional<SpallSizeEstimate> spall_size;
 
   // The families that stand clear (FamilyStatus::kClear), largest score first.
   std::vector<FaultFamily> Faults() const;

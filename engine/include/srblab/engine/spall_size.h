@@ -1,0 +1,57 @@
+// Spall size from the signal (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §3). A rolling element
+// crossing a race spall makes two events: entry, as it unloads into the spall (a step), and
+// exit, as it strikes the far edge and is reloaded (an impulse). Their separation Δt times the
+// speed of the rolling element's contact over that race is the spall's length along the race
+// (Sawalhi & Randall 2011, MSSP 25(3) 846–870; Epps 1991; Dowling 1993):
+//   L = v Δt,  v = 2π (f_fault / N) R,
+// f_fault the found BPFO (BPFI), N the rolling elements per row, R the race's rolling radius (the
+// contact moves at the cage's speed relative to the outer race, and at the inner ring's relative
+// to the cage over the inner race; f_fault / N is that relative rate in Hz).
+//
+// Δt is read from the autocorrelation of the demodulation band's squared envelope: each pair of
+// events makes a peak at the lag Δt, whatever the period or its jitter, and the average over the
+// whole record is the synchronous average of the pairs (Randall & Antoni 2011, MSSP 25(2), §5).
+// The band is the diagnosis's demodulation band, widened about its centre when its envelope
+// pulse (~1/B) is too long to part the events.
+#pragma once
+
+#include <string>
+
+#include "srblab/engine/fault_families.h"
+
+namespace srblab::engine {
+
+// Why a record gives no spall size.
+enum class SpallSizeRefusal {
+  kNone,               // estimated
+  kNoRaceFault,        // no clear outer or inner race fault to size
+  kVaryingSpeed,       // order tracked: Δt changes with the speed (not sized here)
+  kEventsNotResolved,  // the band's envelope pulse is as wide as half the fault period
+  kNoDoubleEvent,      // no second event stands above the autocorrelation's background
+};
+
+// "", "no_race_fault", "varying_speed", "events_not_resolved", "no_double_event".
+const char* ToString(SpallSizeRefusal refusal);
+
+// The weaker event's share of the pair's correlation that counts as a visible double event:
+// for events of energies a² and b² the pair's peak is ab/(a² + b²) of the zero lag; 0.05 holds a
+// weaker event of ~1/20 of the stronger's amplitude, well above the noise's lags
+// (~1/√(record / pulse) of the zero lag).
+inline constexpr double kMinPairCorrelation = 0.05;
+
+struct SpallSizeEstimate {
+  SpallSizeRefusal refusal = SpallSizeRefusal::kNoRaceFault;
+  std::string reason;  // in words, for a refusal or an estimate
+  FaultType race = FaultType::kOuterRace;
+  double event_separation = 0;  // Δt, in s
+  double surface_speed = 0;     // v, in m/s
+  double length = 0;            // L, in m
+  double uncertainty = 0;       // ± in m: v / (2B), B the demodulation band's width
+  double pair_correlation = 0;  // the pair's peak over the zero lag
+  // The band whose squared envelope was correlated, in Hz: the diagnosis's, widened about its
+  // centre (doubling) until its envelope pulse parts the events.
+  double band_low_hz = 0, band_high_hz = 0;
+  bool IsEstimated() const { return refusal == SpallSizeRefusal::kNone; }
+};
+
+}  // namespace srblab::engine

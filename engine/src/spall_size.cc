@@ -1,0 +1,175 @@
+#include "srblab/engine/spall_size.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "internal/spall_size_detail.h"
+
+namespace srblab::engine {
+
+const char* ToString(SpallSizeRefusal refusal) {
+  switch (refusal) {
+    case SpallSizeRefusal::kNone:
+      return "";
+    case SpallSizeRefusal::kNoRaceFault:
+      return "no_race_fault";
+    case SpallSizeRefusal::kVaryingSpeed:
+      return "varying_speed";
+    case SpallSizeRefusal::kEventsNotResolved:
+      return "events_not_resolved";
+    case SpallSizeRefusal::kNoDoubleEvent:
+      return "no_double_event";
+  }
+  return "unknown";
+}
+
+namespace internal {
+namespace {
+
+// |z|² on this many times the points its band needs: a lag step of a quarter of the critical one.
+constexpr int kEnvelopeOversampling = 4;
+
+std::string Ms(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f ms", seconds * 1e3);
+  return buf;
+}
+
+std::string Mm(double metres) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f mm", metres * 1e3);
+  return buf;
+}
+
+std::string MetresPerSecond(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f m/s", v);
+  return buf;
+}
+
+// Autocorrelation of the mean-removed e at lags 0..max_lag, each lag's sum over its overlap.
+std::vector<double> Autocorrelation(std::vector<double> e, int max_lag) {
+  double mean = 0;
+  for (double v : e) mean += v;
+  mean /= static_cast<double>(e.size());
+  for (double& v : e) v -= mean;
+  const int m = static_cast<int>(e.size());
+  std::vector<double> r(max_lag + 1, 0.0);
+  for (int k = 0; k <= max_lag; ++k) {
+    double sum = 0;
+    for (int j = 0; j + k < m; ++j) sum += e[j] * e[j + k];
+    r[k] = sum / (m - k);
+  }
+  return r;
+}
+
+const FaultFamily* RaceFault(const Diagnosis& d) {
+  for (const FaultFamily& f : d.families) {
+    if (f.status == FamilyStatus::kClear &&
+        (f.type == FaultType::kOuterRace || f.type == FaultType::kInnerRace)) {
+      return &f;
+    }
+  }
+  return nullptr;
+}
+
+// The estimate from the band [lo, hi) of x, s holding the race and surface speed already.
+SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultFamily& fault,
+                             SpallSizeEstimate s);
+
+}  // namespace
+
+SpallSizeEstimate EstimateSpallSize(const HalfSpectrum& x, int lo, int hi, const Diagnosis& d,
+                                    const BearingGeometry& g, bool tracked) {
+  SpallSizeEstimate s;
+  if (tracked) {
+    s.refusal = SpallSizeRefusal::kVaryingSpeed;
+    s.reason =
+        "the record is order tracked: its entry-exit time changes with the speed; size the "
+        "spall on a record at constant speed";
+    return s;
+  }
+  const FaultFamily* fault = RaceFault(d);
+  if (fault == nullptr) {
+    s.refusal = SpallSizeRefusal::kNoRaceFault;
+    s.reason = "no clear outer or inner race fault: there is no race spall to size";
+    return s;
+  }
+  s.race = fault->type;
+  const bool outer = fault->type == FaultType::kOuterRace;
+  const double radius = outer ? OuterRollingRadius(g) : InnerRollingRadius(g);
+  s.surface_speed = 2 * std::numbers::pi * fault->found_hz / g.rollers_per_row * radius;
+  // The diagnosis's band may be too narrow to part the events (its envelope pulse ~ 1/B): widen
+  // it about its centre, doubling, up to the whole record's band.
+  const int top = static_cast<int>(x.bins.size());
+  for (int width = hi - lo;; width *= 2) {
+    const int centre = (lo + hi) / 2;
+    const int a = std::max(1, centre - width / 2), b = std::min(top, a + width);
+    SpallSizeEstimate e = SizeInBand(x, std::max(1, b - width), b, *fault, s);
+    if (e.refusal != SpallSizeRefusal::kEventsNotResolved || width >= top) return e;
+  }
+}
+
+namespace {
+
+SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultFamily& fault_family,
+                             SpallSizeEstimate s) {
+  const FaultFamily* fault = &fault_family;
+  const bool outer = fault->type == FaultType::kOuterRace;
+  s.band_low_hz = lo * x.sample_rate / x.n;
+  s.band_high_hz = hi * x.sample_rate / x.n;
+  const int m = SmoothFftSize(kEnvelopeOversampling * 2 * (hi - lo));
+  const std::vector<std::complex<double>> z = BandEnvelope(x, lo, hi, m);
+  std::vector<double> e(m);
+  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
+  const double step = x.n / (x.sample_rate * m), width_hz = (hi - lo) * x.sample_rate / x.n;
+  // The pair must be shorter than half the period: beyond, it is the next pair's exit-to-entry.
+  const int max_lag = static_cast<int>(0.5 / (fault->found_hz * step));
+  const std::vector<double> r = Autocorrelation(std::move(e), std::max(max_lag, 2));
+  int first_minimum = 1;
+  while (first_minimum < max_lag && r[first_minimum + 1] < r[first_minimum]) ++first_minimum;
+  if (max_lag < 4 || first_minimum >= max_lag - 1) {
+    s.refusal = SpallSizeRefusal::kEventsNotResolved;
+    s.reason = "the band's envelope pulse (" + Ms(first_minimum * step) +
+               ") spans half the fault period: a wider band or a higher sample rate is needed";
+    return s;
+  }
+  const auto begin = r.begin() + first_minimum, end = r.begin() + max_lag;
+  const int peak = static_cast<int>(std::max_element(begin, end) - r.begin());
+  std::vector<double> rest(begin, end);
+  std::nth_element(rest.begin(), rest.begin() + rest.size() / 2, rest.end());
+  const double background = rest[rest.size() / 2];
+  s.pair_correlation = r[0] > 0 ? (r[peak] - background) / r[0] : 0;
+  if (peak <= first_minimum || peak >= max_lag - 1 || s.pair_correlation < kMinPairCorrelation) {
+    s.refusal = SpallSizeRefusal::kNoDoubleEvent;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "no second event: the squared envelope's autocorrelation has no peak between "
+                  "the pulse and half the period standing %.3f of the zero lag above its median "
+                  "(best %.3f)",
+                  kMinPairCorrelation, s.pair_correlation);
+    s.reason = buf;
+    return s;
+  }
+  // The peak between lags by the parabola through its three values.
+  const double curvature = r[peak - 1] - 2 * r[peak] + r[peak + 1];
+  const double offset = curvature < 0 ? 0.5 * (r[peak - 1] - r[peak + 1]) / curvature : 0;
+  s.refusal = SpallSizeRefusal::kNone;
+  s.event_separation = (peak + offset) * step;
+  s.length = s.surface_speed * s.event_separation;
+  // The band resolves events 1/B apart; each of entry and exit is placed to a quarter of that
+  // (their envelopes differ in shape, a step's and an impulse's response): ± 1/(2B) on Δt.
+  s.uncertainty = s.surface_speed / (2 * width_hz);
+  s.reason = std::string(outer ? "outer" : "inner") + " race spall: entry and exit " +
+             Ms(s.event_separation) + " apart at " + MetresPerSecond(s.surface_speed) +
+             " over the race: " + Mm(s.length) + " +- " + Mm(s.uncertainty);
+  return s;
+}
+
+}  // namespace
+}  // namespace internal
+}  // namespace srblab::engine
