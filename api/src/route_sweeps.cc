@@ -116,6 +116,12 @@ json SweepsSchema() {
 
 json CompleteSweeps(json j) {
   j["base"] = CompleteForceProfile(j["base"]);
+  if (j["base"].contains("speed_profile") && j["vary"]["parameter"] == "speed_rpm") {
+    throw ApiError(400, "conflicting_fields",
+                   "vary.parameter: base.speed_profile replaces the constant speed, so varying "
+                   "it changes nothing; vary a speed_profile field or drop the profile",
+                   "vary.parameter");
+  }
   CaseRequests(j);  // every value is validated before the job is queued
   return j;
 }

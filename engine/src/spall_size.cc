@@ -51,19 +51,24 @@ std::string MetresPerSecond(double v) {
   return buf;
 }
 
-// Autocorrelation of the mean-removed e at lags 0..max_lag, each lag's sum over its overlap.
-std::vector<double> Autocorrelation(std::vector<double> e, int max_lag) {
+// Autocorrelation of the mean-removed e at lags 0..max_lag, each lag's sum over its overlap
+// divided by the overlap's length; by FFT (Wiener–Khinchin) on e padded to twice its length, so
+// that no lag wraps around.
+std::vector<double> Autocorrelation(const std::vector<double>& e, int max_lag) {
   double mean = 0;
   for (double v : e) mean += v;
   mean /= static_cast<double>(e.size());
-  for (double& v : e) v -= mean;
-  const int m = static_cast<int>(e.size());
+  const int m = static_cast<int>(e.size()), padded = SmoothFftSize(2 * m);
+  std::vector<double> centred(padded, 0.0);
+  for (int j = 0; j < m; ++j) centred[j] = e[j] - mean;
+  HalfSpectrum power = ForwardHalfSpectrum(centred, 1.0);
+  for (std::complex<double>& b : power.bins) b = std::norm(b);
+  // The real part of the inverse of the one-sided power is the two-sided sum: bin 0 is 0 (mean
+  // removed) and the Nyquist bin, counted twice, holds nothing of an oversampled envelope.
+  const std::vector<std::complex<double>> sums =
+      BandEnvelope(power, 0, static_cast<int>(power.bins.size()), padded);
   std::vector<double> r(max_lag + 1, 0.0);
-  for (int k = 0; k <= max_lag; ++k) {
-    double sum = 0;
-    for (int j = 0; j + k < m; ++j) sum += e[j] * e[j + k];
-    r[k] = sum / (m - k);
-  }
+  for (int k = 0; k <= max_lag && k < m; ++k) r[k] = sums[k].real() / (m - k);
   return r;
 }
 
@@ -129,7 +134,7 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
   const double step = x.n / (x.sample_rate * m), width_hz = (hi - lo) * x.sample_rate / x.n;
   // The pair must be shorter than half the period: beyond, it is the next pair's exit-to-entry.
   const int max_lag = static_cast<int>(0.5 / (fault->found_hz * step));
-  const std::vector<double> r = Autocorrelation(std::move(e), std::max(max_lag, 2));
+  const std::vector<double> r = Autocorrelation(e, std::max(max_lag, 2));
   int first_minimum = 1;
   while (first_minimum < max_lag && r[first_minimum + 1] < r[first_minimum]) ++first_minimum;
   if (max_lag < 4 || first_minimum >= max_lag - 1) {

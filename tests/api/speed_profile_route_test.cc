@@ -63,6 +63,11 @@ TEST(SpeedProfileRoute, BadProfilesNameTheirField) {
             "speed_profile");
   EXPECT_EQ(RefusedField("force-profile", {{"speed_profile", {{"ramp", {{"start_rpm", 600}}}}}}),
             "speed_profile.ramp.end_rpm");
+  // A sweep over the constant speed changes nothing when the base follows a profile.
+  EXPECT_EQ(
+      RefusedField("sweeps", {{"base", {{"speed_profile", kRamp}}},
+                              {"vary", {{"parameter", "speed_rpm"}, {"values", {600, 900}}}}}),
+      "vary.parameter");
 }
 
 TEST(SpeedProfileRoute, TransientFollowsARampOverItsRecordedWindow) {
