@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include "srblab/api/service.h"
 
@@ -193,6 +194,31 @@ TEST(SignalRequestFromBody, CsvGivesTheSignalAndRecognisesAnAudioFileSentAsCsv) 
   } catch (const ApiError& e) {
     EXPECT_EQ(e.code(), "media_type_mismatch");
     EXPECT_THAT(e.what(), HasSubstr("audio/wav"));
+  }
+}
+
+}  // namespace
+}  // namespace srblab::api
+
+namespace srblab::api {
+namespace {
+
+// A stereo recording's second channel as the tachometer of the first: both decoded exactly, the
+// tachometer into its own field; a channel the file lacks is refused naming tachometer_channel.
+TEST(SignalRequestFromBody, AStereoFileGivesTheSignalAndItsTachometerChannel) {
+  for (const auto& [file, type] : {std::pair{"pcm24_stereo.wav", MediaType::kWav},
+                                   std::pair{"pcm24_stereo.flac", MediaType::kFlac}}) {
+    const json r = SignalRequestFromBody(type, ReadFile(file), {{"tachometer_channel", 1}});
+    EXPECT_FALSE(r.contains("tachometer_channel")) << file;
+    ASSERT_EQ(r["tachometer"].size(), static_cast<std::size_t>(kFrames)) << file;
+    EXPECT_EQ(r["signal"][7].get<double>(), Pcm24(7) / 8388608.0) << file;
+    EXPECT_EQ(r["tachometer"][7].get<double>(), (-Pcm24(7) - 1) / 8388608.0) << file;
+    try {
+      SignalRequestFromBody(type, ReadFile(file), {{"tachometer_channel", 2}});
+      ADD_FAILURE() << file << ": a third channel was taken";
+    } catch (const ApiError& e) {
+      EXPECT_EQ(e.field(), "tachometer_channel") << file;
+    }
   }
 }
 

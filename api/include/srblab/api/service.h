@@ -157,8 +157,11 @@ AudioSignal ReadAudioSignal(const std::string& body, MediaType type, int channel
 // A body sent as text/csv, audio/wav or audio/flac as the route's JSON request: the signal, the
 // audio header's sample_rate_hz, and the request's other fields from `fields` (query parameters
 // as JSON values). An audio body takes `channel` (0-based, default 0) from `fields`; a
-// sample_rate_hz there must agree with its header. @throws ApiError as ParseCsvSignal and
-// ReadAudioSignal, 400 conflicting_fields.
+// sample_rate_hz there must agree with its header. `tachometer_channel` (0-based) decodes that
+// channel of an audio body, or that column of a CSV body (whose signal is then column
+// `channel`, default the last other column), into `tachometer` for order tracking.
+// @throws ApiError as ParseCsvSignal and ReadAudioSignal (a missing tachometer channel naming
+// tachometer_channel), 400 conflicting_fields.
 nlohmann::json SignalRequestFromBody(MediaType type, const std::string& body,
                                      nlohmann::json fields);
 
