@@ -46,7 +46,7 @@ json SpeedProfileFieldSchema(const std::string& time_origin) {
           {"description",
            "shaft speed over time, replacing speed_rpm: a table (points, linear between, the "
            "first speed before and the last after) or a linear ramp; the ring and cage angles "
-           "integrate it (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §1); absent: constant speed_rpm"},
+           "integrate it (docs/SIGNALS.md §1); absent: constant speed_rpm"},
           {"properties",
            {{"points",
              {{"type", "array"},

@@ -64,7 +64,7 @@ SpallSizeEstimate SizeOf(const SignalAnalysisSpec& a) {
 
 // Noise-free, the entry and exit edges are placed on the envelope's grid (a quarter of the
 // band's resolution, interpolated): 1 %. With noise the autocorrelation's peak moves by a few of
-// its lags; 6 % of the length bounds the cases below (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §3
+// its lags; 6 % of the length bounds the cases below (docs/SIGNALS.md §3
 // has the table), and the reported uncertainty must cover the error too.
 constexpr double kNoiseFreeTolerance = 0.01, kNoisyTolerance = 0.06;
 
@@ -150,7 +150,7 @@ TEST(SpallSize, LengthsThroughAResonanceWithinTolerance) {
   }
 }
 
-// The validation table of docs/ORDER_TRACKING_AND_SPALL_SIZE.md §3, printed by
+// The validation table of docs/SIGNALS.md §3, printed by
 //   srblab_engine_tests --gtest_also_run_disabled_tests --gtest_filter='*PrintsTheValidationTable'
 TEST(SpallSize, DISABLED_PrintsTheValidationTable) {
   std::printf("| race | rpm | true mm | force+noise mm | through resonance+noise mm |\n");

@@ -1,4 +1,4 @@
-// Order tracking in the diagnose route (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §2): the request
+// Order tracking in the diagnose route (docs/SIGNALS.md §2): the request
 // gives the shaft's speed as
 //   "speed_profile"  a table or ramp (speed_profile_json.h), its time from the record's first
 //                    sample; a stored force-profile or transient run's own profile comes with

@@ -1,6 +1,6 @@
 // The optional "speed_profile" of force-profile and transient requests (and of diagnose, for
 // order tracking): the shaft speed over time, as a table or a ramp
-// (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §1):
+// (docs/SIGNALS.md §1):
 //   {"points": [{"time_s": 0, "rpm": 600}, {"time_s": 1, "rpm": 1200}]}   linear between points
 //   {"ramp": {"start_rpm": 600, "end_rpm": 1200, "duration_s": 1}}        then the end speed held
 // Absent: the constant speed_rpm, exactly as before. Given: it replaces speed_rpm.

@@ -8,7 +8,7 @@
 //   5. the verdict and a one-line summary;
 //   6. with the shaft angle of every sample (order tracking, order_tracking.h): the band's squared
 //      envelope resampled to uniform shaft angle, its order spectrum, the same family search in
-//      orders, and the verdict from it (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §2).
+//      orders, and the verdict from it (docs/SIGNALS.md §2).
 #pragma once
 
 #include <optional>

@@ -5,7 +5,7 @@
 //   F(t_i) = F(e, pose(t_i)),  t_i = i / f_s,  i = 0 .. n−1,  n = round(duration · f_s)
 // is sampled with constant ring speeds or an inner ring speed profile (poses from a BearingMotion:
 // the ring and cage angles integrate their speeds, the cage slipped when the setup says so,
-// docs/MODEL.md §3, §12, docs/ORDER_TRACKING_AND_SPALL_SIZE.md §1) and the setup's defects
+// docs/MODEL.md §3, §12, docs/SIGNALS.md §1) and the setup's defects
 // (eqs. 9–12), mounting (§9) and speed effects (§11). This is the signal whose spectrum shows BPFO
 // for an outer race defect and BPFI ± f_R for an inner one (spectrum.h). 20 000 samples × 42
 // rollers take a few ms.

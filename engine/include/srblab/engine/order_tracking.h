@@ -1,4 +1,4 @@
-// Computed order tracking (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §2): a record taken at a
+// Computed order tracking (docs/SIGNALS.md §2): a record taken at a
 // varying shaft speed resampled to uniform shaft angle, so that a fault at a fixed multiple of
 // the shaft speed (an order: BPFO / f_R, BPFI / f_R, ...) is one line in the order spectrum,
 // where the plain spectrum smears it over the speed range (Fyfe & Munck 1997, MSSP 11(2);

@@ -128,7 +128,7 @@ struct TransientSpec {
   double speed = 2 * std::numbers::pi * 12.5;
   // When set, Ω(t) in rad/s replacing `speed`, over the integration's time (t = 0 at the start
   // of the run-in): the rings, the cages, the unbalance m_u e_u (Ω² radial + Ω̇ tangential) and
-  // the gyroscopic moment I_p Ω follow it (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §1).
+  // the gyroscopic moment I_p Ω follow it (docs/SIGNALS.md §1).
   std::optional<SpeedProfile> speed_profile;
   double duration = 1.0;             // recorded time after the run-in, in s
   double run_in = 0.1;               // simulated and discarded before recording, in s

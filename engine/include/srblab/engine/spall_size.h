@@ -1,4 +1,4 @@
-// Spall size from the signal (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §3). A rolling element
+// Spall size from the signal (docs/SIGNALS.md §3). A rolling element
 // crossing a race spall makes two events: entry, as it unloads into the spall (a step), and
 // exit, as it strikes the far edge and is reloaded (an impulse). Their separation Δt times the
 // speed of the rolling element's contact over that race is the spall's length along the race

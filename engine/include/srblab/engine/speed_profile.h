@@ -1,5 +1,5 @@
 // A shaft speed that varies over time: a run-up, a coast-down or a measured speed trace
-// (docs/ORDER_TRACKING_AND_SPALL_SIZE.md §1).
+// (docs/SIGNALS.md §1).
 //
 // The speed is linear between the points (t_k, ω_k); before the first point it is ω_0, after the
 // last it holds ω_last. Its angle θ(t) = ∫₀ᵗ ω dt' is integrated in closed form per segment:
