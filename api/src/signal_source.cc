@@ -116,13 +116,18 @@ SourceChannel DiagnoseChannel(const StoredRun& run, const std::string& channel) 
 }
 
 // A signal run's sensor record; its bearing and speeds are those of its inline force profile or
-// of the signal it was given.
+// of the signal it was given. An inline run-up passes its speed profile on, as a force-profile
+// run does: the record starts with the profile.
 SourceChannel SensorChannel(const StoredRun& run, const std::string& channel) {
   if (channel != "acceleration") UnknownChannel(run.route, channel, "acceleration");
   const ResultView request(run.request, "request"), result(run.result, "result");
   const ResultView input = request.Contains("force_profile") ? request["force_profile"] : request;
+  json speeds = SpeedsOf(input);
+  if (input.json().contains("speed_profile")) {
+    speeds["speed_profile"] = ProfileFrom(input.json(), 0);
+  }
   return {result["signal"]["acceleration_m_per_s2"], result["sample_rate_hz"].Number(), "m/s^2",
-          input["bearing"].json(), SpeedsOf(input)};
+          input["bearing"].json(), speeds};
 }
 
 std::string DefaultChannel(const std::string& route) {

@@ -105,6 +105,26 @@ INSTANTIATE_TEST_SUITE_P(
                   "autoregressive"}),
     [](const auto& info) { return std::string(info.param.race) + "_" + info.param.prewhitening; });
 
+// A sensor record of a run-up (600 → 1200 rpm over the record) diagnosed by its run id: the
+// signal run passes its force profile's speed profile on, so the diagnosis tracks orders.
+TEST(SignalRoute, ARunUpsSensorRecordIsOrderTrackedByRunId) {
+  json body = SensorRequest(json::array({Spall("outer")}));
+  body["force_profile"]["duration_s"] = 2;
+  body["force_profile"]["speed_profile"] = {
+      {"ramp", {{"start_rpm", 600}, {"end_rpm", 1200}, {"duration_s", 2}}}};
+  const StoredRun signal = RunOf("signal", body);
+  const json request = NormalizeRequest(
+      "diagnose", {{"source", {{"run_id", kRunId}}}, {"include", json::array()}}, LookupOf(signal));
+  // The ramp as the table of its two ends (a linear ramp is the line between them).
+  EXPECT_EQ(
+      request["speed_profile"],
+      json({{"points", {{{"rpm", 600.0}, {"time_s", 0.0}}, {{"rpm", 1200.0}, {"time_s", 2.0}}}}}));
+  const json d = Compute("diagnose", request)["diagnosis"];
+  ASSERT_TRUE(d.contains("order_tracking")) << d.dump().substr(0, 300);
+  EXPECT_EQ(d["order_tracking"]["source"], "speed_profile");
+  EXPECT_EQ(d["order_tracking"]["verdict"], "outer_race") << d["order_tracking"]["summary"];
+}
+
 TEST(SignalRoute, AHealthyBearingIsDiagnosedHealthy) {
   const StoredRun signal = RunOf("signal", SensorRequest(json::array()));
   for (const char* prewhitening : {"cepstral", "autoregressive"}) {
