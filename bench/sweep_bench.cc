@@ -34,6 +34,7 @@ void BM_DepthSweep21(benchmark::State& state) {
     pool.TrySubmit({.run =
                         [&] {
                           api::JobControl control;
+                          control.pack_arrays = true;  // as RunService::RunJob
                           if (parallel) {
                             control.parallel = [&](std::size_t n,
                                                    const std::function<void(std::size_t)>& body) {

@@ -196,6 +196,7 @@ void RunService::RunJob(const std::string& route, const nlohmann::json& normaliz
       }
     };
     control.cancelled = [&] { return job->cancel.load(); };
+    control.pack_arrays = true;  // the result goes to the store, never to the client from here
     control.parallel = [this](std::size_t n, const std::function<void(std::size_t)>& body) {
       pool_.ParallelFor(n, body);
     };

@@ -156,10 +156,16 @@ json ComputeSweeps(const json& request, const JobControl& control) {
     const auto& c = sweep.cases[i];
     const double v = request["vary"]["values"][i].get<double>();
     table.push_back(CaseToJson(c, v));
+    // Packed where the caller stores the result (JobControl::pack_arrays): 21 cases' spectra are
+    // 420 000 numbers, whose JSON nodes cost a job more than a fifth of a parallel sweep's time
+    // to build and free on one thread.
+    const auto doubles = [&](const std::vector<double>& values) {
+      return control.pack_arrays ? PackDoubles(values) : json(values);
+    };
     spectra.push_back({{"value", v},
                        {"resolution_hz", c.spectrum.resolution_hz},
-                       {"f_hz", c.spectrum.frequency_hz},
-                       {"y_N", c.spectrum.amplitude}});
+                       {"f_hz", doubles(c.spectrum.frequency_hz)},
+                       {"y_N", doubles(c.spectrum.amplitude)}});
   }
   return json{{"parameter", request["vary"]["parameter"]},
               {"values", request["vary"]["values"]},
