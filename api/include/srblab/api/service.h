@@ -117,7 +117,7 @@ struct JobControl {
   std::function<bool()> cancelled;       // polled inside long loops
   ComputeTimes* times = nullptr;         // if set, Compute adds its stage times here
   // The result's big arrays of doubles packed (PackDoubles) where the route can: for a caller
-  // that stores the result and answers with little of it (the server's instant routes).
+  // that stores the result and answers with little of it (the server: instant routes and jobs).
   bool pack_arrays = false;
   // Runs body(0) ... body(n - 1) each once, perhaps on several threads at once, and returns when
   // all have: how a route with independent parts (a sweep's cases) spreads them over the
