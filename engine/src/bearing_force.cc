@@ -144,11 +144,7 @@ Eigen::Vector3d BearingForceModel::SumHealthyForces(const Eigen::Vector3d& e, do
   double fx = 0, fy = 0, fz = 0;
   for (int i = 0; i < roller_count_; ++i) {
     if constexpr (kKeepLoads) (*loads)(i) = 0;
-    // Rotating precomputed base angles by the cage angle avoids 2N trig calls per sample.
-    const double cos_beta = base_cos_(i) * cos_cage - base_sin_(i) * sin_cage;
-    const double sin_beta = base_sin_(i) * cos_cage + base_cos_(i) * sin_cage;
-    const double radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;  // eq. 4
-    const double axial = axial0_(i) + e.z();
+    const auto [cos_beta, sin_beta, radial, axial] = RollerAt(i, e, cos_cage, sin_cage);
     const double distance_squared = radial * radial + axial * axial;
     if (distance_squared <= offset_squared) continue;     // in its clearance: no load
     const double distance = std::sqrt(distance_squared);  // A (eq. 3)
@@ -213,11 +209,7 @@ Eigen::Vector3d BearingForceModel::CalcDefectCorrection(const Eigen::Vector3d& e
   for (int c = 0; c < count; ++c) {
     const DefectContact& contact = contacts[c];
     const int k = contact.roller;
-    // The same roller geometry as the healthy pass (eqs. 3, 4).
-    const double cos_beta = base_cos_(k) * cos_cage - base_sin_(k) * sin_cage;
-    const double sin_beta = base_sin_(k) * cos_cage + base_cos_(k) * sin_cage;
-    const double radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;
-    const double axial = axial0_(k) + e.z();
+    const auto [cos_beta, sin_beta, radial, axial] = RollerAt(k, e, cos_cage, sin_cage);
     const double distance = std::sqrt(radial * radial + axial * axial);
     const double healthy_delta = distance - deflection_offset_;
     const double healthy_load =
@@ -250,10 +242,7 @@ Eigen::Vector3d BearingForceModel::SumSpeedForces(const Eigen::Vector3d& e, doub
   const internal::SpeedContactLaw law = MakeSpeedLaw(setup_, centrifugal_force_);
   Eigen::Vector3d force = Eigen::Vector3d::Zero();
   for (int i = 0; i < roller_count_; ++i) {
-    const double cos_beta = base_cos_(i) * cos_cage - base_sin_(i) * sin_cage;
-    const double sin_beta = base_sin_(i) * cos_cage + base_cos_(i) * sin_cage;
-    const double radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;  // eq. 4
-    const double axial = axial0_(i) + e.z();
+    const auto [cos_beta, sin_beta, radial, axial] = RollerAt(i, e, cos_cage, sin_cage);
     // On its line of centres a roller in its clearance leaves the inner ring alone: only the
     // roller table needs its outer contact solved.
     if (rollers == nullptr && !law.separate_angles &&
@@ -283,10 +272,7 @@ Eigen::Vector3d BearingForceModel::CalcSpeedDefectCorrection(const Eigen::Vector
   for (int c = 0; c < count; ++c) {
     const DefectContact& contact = contacts[c];
     const int k = contact.roller;
-    const double cos_beta = base_cos_(k) * cos_cage - base_sin_(k) * sin_cage;
-    const double sin_beta = base_sin_(k) * cos_cage + base_cos_(k) * sin_cage;
-    const double radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;
-    const double axial = axial0_(k) + e.z();
+    const auto [cos_beta, sin_beta, radial, axial] = RollerAt(k, e, cos_cage, sin_cage);
     const internal::RollerContactState healthy =
         internal::SolveRollerContact(law, healthy_k[0], healthy_k[1], radial, axial, 0, 0, false);
     // Each defected contact with its own stiffness and gap h (eq. 9), both scaled by cos ψ (eq.

@@ -133,6 +133,16 @@ class BearingForceModel {
   };
   void CalcRollerGeometry(const Eigen::Vector3d& e, const BearingPose& pose,
                           RollerGeometry* out) const;
+  // The same for roller i alone, the cage rotated by (cos, sin): rotating the precomputed base
+  // angles avoids 2N trig calls per sample (eqs. 3, 4).
+  struct RollerPlace {
+    double cos_beta, sin_beta, radial, axial;
+  };
+  RollerPlace RollerAt(int i, const Eigen::Vector3d& e, double cos_cage, double sin_cage) const {
+    const double cos_beta = base_cos_(i) * cos_cage - base_sin_(i) * sin_cage;
+    const double sin_beta = base_sin_(i) * cos_cage + base_cos_(i) * sin_cage;
+    return {cos_beta, sin_beta, radial0_ + e.x() * cos_beta + e.y() * sin_beta, axial0_(i) + e.z()};
+  }
   // Healthy force of all rollers in one fused pass for the cage rotated by (cos, sin); rollers
   // inside their clearance cost no square root. With kKeepLoads, F_ji goes to *loads.
   template <bool kKeepLoads>
