@@ -116,18 +116,22 @@ class RunStoreRetention : public testing::RunStoreContract {
     version_one_bytes_ =
         static_cast<int64_t>(2 * request_bytes + cbor_hex.size() / 2 + error.size() + 4);
     if (sqlite) {
-      sqlite3* db = nullptr;
-      ASSERT_EQ(sqlite3_open((dir_.path() / "srblab.db").c_str(), &db), SQLITE_OK);
-      char* err = nullptr;
-      const std::string sql = std::string(kSqliteVersionOne) + rows;
-      const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
-      const std::string why = err ? err : "";
-      sqlite3_free(err);
-      sqlite3_close(db);
-      ASSERT_EQ(rc, SQLITE_OK) << why;
+      ExecSqlite(std::string(kSqliteVersionOne) + rows);
     } else {
       sql_->Exec(std::string(kPostgresVersionOne) + rows);
     }
+  }
+
+  // Runs `sql` on the SQLite file of the store directory (an older schema the store must migrate).
+  void ExecSqlite(const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir_.path() / "srblab.db").c_str(), &db), SQLITE_OK);
+    char* err = nullptr;
+    const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
+    const std::string why = err ? err : "";
+    sqlite3_free(err);
+    sqlite3_close(db);
+    ASSERT_EQ(rc, SQLITE_OK) << why;
   }
 
   // Writes a version-2 store holding a done run whose result is CBOR of `result`, `bytes` big.
@@ -140,15 +144,7 @@ class RunStoreRetention : public testing::RunStoreContract {
         (sqlite ? "X'" + hex + "'" : "'\\x" + hex + "'::bytea") + ", 1000, 1000, " +
         std::to_string(bytes) + ");";
     if (sqlite) {
-      sqlite3* db = nullptr;
-      ASSERT_EQ(sqlite3_open((dir_.path() / "srblab.db").c_str(), &db), SQLITE_OK);
-      char* err = nullptr;
-      const std::string sql = std::string(kSqliteVersionTwo) + row;
-      const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
-      const std::string why = err ? err : "";
-      sqlite3_free(err);
-      sqlite3_close(db);
-      ASSERT_EQ(rc, SQLITE_OK) << why;
+      ExecSqlite(std::string(kSqliteVersionTwo) + row);
     } else {
       sql_->Exec(std::string(kPostgresVersionOne) + kPostgresMigrationTwo + row);
     }
