@@ -2,6 +2,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "internal/routes.h"
 #include "srblab/api/service.h"
 
 namespace srblab::api {
@@ -37,4 +38,12 @@ void UnpackArrays(json& value) {
   }
 }
 
+namespace internal {
+
+json Doubles(std::span<const double> values, bool packed) {
+  if (packed) return PackDoubles(values);
+  return json(std::vector<double>(values.begin(), values.end()));
+}
+
+}  // namespace internal
 }  // namespace srblab::api

@@ -21,11 +21,7 @@ using nlohmann::json;
 
 namespace {
 
-// A big array of the result: a JSON array of numbers, or packed (JobControl::pack_arrays).
-json Doubles(std::span<const double> values, bool packed) {
-  if (packed) return PackDoubles(values);
-  return json(std::vector<double>(values.begin(), values.end()));
-}
+using internal::Doubles;  // beside its overload for Eigen arrays
 
 json Doubles(const Eigen::ArrayXd& a, bool packed) {
   return Doubles(std::span<const double>(a.data(), static_cast<std::size_t>(a.size())), packed);

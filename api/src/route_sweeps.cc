@@ -159,13 +159,10 @@ json ComputeSweeps(const json& request, const JobControl& control) {
     // Packed where the caller stores the result (JobControl::pack_arrays): 21 cases' spectra are
     // 420 000 numbers, whose JSON nodes cost a job more than a fifth of a parallel sweep's time
     // to build and free on one thread.
-    const auto doubles = [&](const std::vector<double>& values) {
-      return control.pack_arrays ? PackDoubles(values) : json(values);
-    };
     spectra.push_back({{"value", v},
                        {"resolution_hz", c.spectrum.resolution_hz},
-                       {"f_hz", doubles(c.spectrum.frequency_hz)},
-                       {"y_N", doubles(c.spectrum.amplitude)}});
+                       {"f_hz", Doubles(c.spectrum.frequency_hz, control.pack_arrays)},
+                       {"y_N", Doubles(c.spectrum.amplitude, control.pack_arrays)}});
   }
   return json{{"parameter", request["vary"]["parameter"]},
               {"values", request["vary"]["values"]},

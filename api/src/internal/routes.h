@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,10 @@ inline constexpr const char* kIncludeAll = "all";
 // The "include" property every route with big arrays offers: the trimmable names and "all",
 // by default empty, so that a response holds the summary and links, not megabytes of arrays.
 nlohmann::json IncludeFieldSchema(const std::vector<std::string>& trimmable);
+
+// A big array of a result: a JSON array of numbers, or packed (PackDoubles) when the caller
+// asked for packed arrays (JobControl::pack_arrays).
+nlohmann::json Doubles(std::span<const double> values, bool packed);
 
 // "22216-EK, 750 rpm" style suffixes of figure titles.
 std::string RpmLabel(const ResultView& speed_rpm);
