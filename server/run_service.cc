@@ -275,6 +275,11 @@ RunService::CancelOutcome RunService::CancelActive(const std::string& id, Active
     store_->Finish(id, RunStatus::kCancelled, std::nullopt, std::nullopt);
     return CancelOutcome::kCancelled;
   }
+  // A job is stored as finished a moment before its worker forgets it: that one is finished.
+  if (const std::optional<RunState> state = store_->GetState(id);
+      state && IsFinished(state->status)) {
+    return CancelOutcome::kFinished;
+  }
   return CancelOutcome::kCancelRequested;
 }
 

@@ -87,12 +87,15 @@ TEST_F(JobsTest, ProgressGoesFromZeroToOne) {
   EXPECT_EQ(sub["progress"], 0.0);
 
   // Held before its last step: running, most of the way.
+  // Wait for the held step itself: a poll can land between 0.9 and 0.95.
+  constexpr double kHeldProgress = static_cast<double>(ControlledJob::kSteps - 1) /
+                                   ControlledJob::kSteps;
   json run = WaitForStatus(id, "running");
-  for (int i = 0; i < 2000 && run["progress"].get<double>() < 0.9; ++i) {
+  for (int i = 0; i < 2000 && run["progress"].get<double>() < kHeldProgress - 1e-12; ++i) {
     std::this_thread::sleep_for(1ms);
     run = Json(client().Get(("/v1/runs/" + id).c_str()));
   }
-  EXPECT_NEAR(run["progress"].get<double>(), 0.95, 1e-12);
+  EXPECT_NEAR(run["progress"].get<double>(), kHeldProgress, 1e-12);
   // The same request while it runs is the same job.
   auto again = PostJson(route.path, route.example_request.dump());
   EXPECT_EQ(again->status, 202);
