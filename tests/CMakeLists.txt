@@ -30,6 +30,8 @@ function(srblab_test_optimisation name sanitized_level)
 endfunction()
 
 srblab_add_test_suite(srblab_engine_tests engine srblab::engine)
+# The engine's SIMD kernels (engine/src/internal) are tested directly against scalar loops.
+target_include_directories(srblab_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 srblab_add_test_suite(srblab_render_tests render srblab::render PNG::PNG)
 srblab_add_test_suite(srblab_api_tests api srblab::api)
 target_include_directories(srblab_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

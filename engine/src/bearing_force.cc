@@ -6,6 +6,7 @@
 #include <string>
 
 #include "internal/defect_location.h"
+#include "internal/healthy_block.h"
 #include "internal/roller_contact.h"
 #include "srblab/engine/errors.h"
 
@@ -336,38 +337,29 @@ void BearingForceModel::CalcForceBlock(const Eigen::Vector3d& e, const BearingPo
     }
     return;
   }
-  using Lanes = Eigen::Array<double, kForceBlock, 1>;
-  Lanes c, s;
+  static_assert(kForceBlock == internal::kHealthyBlockLanes);
+  std::array<double, kForceBlock> c, s;
   for (int j = 0; j < kForceBlock; ++j) {
     const double angle = poses[std::min(j, count - 1)].cage_angle;  // spare lanes repeat the last
-    c(j) = std::cos(angle);
-    s(j) = std::sin(angle);
+    c[j] = std::cos(angle);
+    s[j] = std::sin(angle);
   }
-  const double offset = deflection_offset_, offset_squared = offset * offset;
-  const double k = stiffness_.total;
-  Lanes sum_x = Lanes::Zero(), sum_y = Lanes::Zero(), sum_z = Lanes::Zero();
-  for (int i = 0; i < roller_count_; ++i) {
-    // SumHealthyForces' operations in its order, one lane per instant.
-    const Lanes cos_beta = base_cos_(i) * c - base_sin_(i) * s;
-    const Lanes sin_beta = base_sin_(i) * c + base_cos_(i) * s;
-    const Lanes radial = radial0_ + e.x() * cos_beta + e.y() * sin_beta;  // eq. 4
-    const double axial = axial0_(i) + e.z();
-    const Lanes distance_squared = radial * radial + axial * axial;
-    const auto loaded = distance_squared > offset_squared;
-    if (!loaded.any()) continue;                       // in its clearance at every instant: no load
-    const Lanes distance = distance_squared.sqrt();    // A (eq. 3)
-    const Lanes delta = (distance - offset).max(0.0);  // eqs. 5, 6
-    const Lanes load = k * delta * delta.sqrt();       // eq. 1
-    // An unloaded lane adds an exact zero, as the scalar loop's skip adds nothing.
-    const Lanes load_per_distance = loaded.select(load / distance, 0.0);
-    sum_x -= load_per_distance * radial * cos_beta;
-    sum_y -= load_per_distance * radial * sin_beta;
-    sum_z -= load_per_distance * axial;
-  }
+  const internal::HealthyBlockLaw law{.base_cos = base_cos_.data(),
+                                      .base_sin = base_sin_.data(),
+                                      .axial0 = axial0_.data(),
+                                      .rollers = roller_count_,
+                                      .radial0 = radial0_,
+                                      .ex = e.x(),
+                                      .ey = e.y(),
+                                      .ez = e.z(),
+                                      .offset = deflection_offset_,
+                                      .stiffness = stiffness_.total};
+  internal::HealthyBlockSums sums;
+  internal::HealthyBlockKernelForThisCpu()(law, c.data(), s.data(), &sums);
   for (int j = 0; j < count; ++j) {
-    Eigen::Vector3d force(sum_x(j), sum_y(j), sum_z(j));
+    Eigen::Vector3d force(sums.x[j], sums.y[j], sums.z[j]);
     if (!defect_geometry_.empty())
-      force += CalcDefectCorrection(e, poses[j], c(j), s(j), nullptr, nullptr);
+      force += CalcDefectCorrection(e, poses[j], c[j], s[j], nullptr, nullptr);
     fx[j] = force.x();
     fy[j] = force.y();
     fz[j] = force.z();

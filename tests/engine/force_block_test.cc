@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <vector>
 
+#include "internal/healthy_block.h"
 #include "srblab/engine/bearing_force.h"
 #include "srblab/engine/force_profile.h"
 #include "srblab/engine/kinematics.h"
@@ -97,6 +99,92 @@ TEST(ForceBlock, AForceProfileEqualsItsInstantByInstantEvaluation) {
     ASSERT_EQ(profile.fy(i), f.y()) << i;
     ASSERT_EQ(profile.fz(i), f.z()) << i;
   }
+}
+
+// Both healthy-block kernels, each lane against this test's own scalar loop over rollers (eqs.
+// 1–8 written out once more, in the kernels' operation order): the portable kernel runs here even
+// where the CPU's AVX2 kernel is the one CalcForceBlock uses, so neither goes untested.
+struct HandLaw {
+  std::vector<double> base_cos, base_sin, axial0;
+  internal::HealthyBlockLaw law;
+};
+
+// Two rows of 21 rollers with the 22216-EK's order of sizes (A0 ≈ 0.1 m, offset a few µm
+// short of it), displaced so that some rollers are loaded at every instant, some at none and
+// some at a few.
+HandLaw MakeHandLaw(double ex, double ey, double ez) {
+  HandLaw h;
+  constexpr int kPerRow = 21;
+  for (int row = 0; row < 2; ++row) {
+    for (int i = 0; i < kPerRow; ++i) {
+      const double beta = 2 * pi * i / kPerRow + 0.1 * row;
+      h.base_cos.push_back(std::cos(beta));
+      h.base_sin.push_back(std::sin(beta));
+      h.axial0.push_back((row == 0 ? 1 : -1) * 0.01);
+    }
+  }
+  const double radial0 = 0.1;
+  const double offset = std::hypot(radial0, 0.01) - 2e-6;  // a 2 µm preload at zero displacement
+  h.law = {.base_cos = h.base_cos.data(),
+           .base_sin = h.base_sin.data(),
+           .axial0 = h.axial0.data(),
+           .rollers = 2 * kPerRow,
+           .radial0 = radial0,
+           .ex = ex,
+           .ey = ey,
+           .ez = ez,
+           .offset = offset,
+           .stiffness = 3.4e10};
+  return h;
+}
+
+void ExpectKernelEqualsScalarLoop(internal::HealthyBlockKernel kernel, const HandLaw& h) {
+  constexpr int kLanes = internal::kHealthyBlockLanes;
+  std::array<double, kLanes> c{}, s{};
+  for (int j = 0; j < kLanes; ++j) {
+    c[j] = std::cos(0.0137 * j);
+    s[j] = std::sin(0.0137 * j);
+  }
+  internal::HealthyBlockSums sums;
+  kernel(h.law, c.data(), s.data(), &sums);
+  const internal::HealthyBlockLaw& l = h.law;
+  for (int j = 0; j < kLanes; ++j) {
+    double fx = 0, fy = 0, fz = 0;
+    for (int i = 0; i < l.rollers; ++i) {
+      const double cos_beta = l.base_cos[i] * c[j] - l.base_sin[i] * s[j];
+      const double sin_beta = l.base_sin[i] * c[j] + l.base_cos[i] * s[j];
+      const double radial = l.radial0 + l.ex * cos_beta + l.ey * sin_beta;
+      const double axial = l.axial0[i] + l.ez;
+      const double distance = std::sqrt(radial * radial + axial * axial);
+      const double delta = distance - l.offset;
+      if (!(delta > 0)) continue;
+      const double per_distance = l.stiffness * delta * std::sqrt(delta) / distance;
+      fx -= per_distance * radial * cos_beta;
+      fy -= per_distance * radial * sin_beta;
+      fz -= per_distance * axial;
+    }
+    EXPECT_EQ(sums.x[j], fx) << "lane " << j;
+    EXPECT_EQ(sums.y[j], fy) << "lane " << j;
+    EXPECT_EQ(sums.z[j], fz) << "lane " << j;
+  }
+}
+
+TEST(HealthyBlockKernels, EachLaneEqualsTheScalarLoopBitForBit) {
+  std::vector<internal::HealthyBlockKernel> kernels = {&internal::SumHealthyBlockPortable};
+  if (internal::HealthyBlockKernel avx2 = internal::HealthyBlockAvx2()) kernels.push_back(avx2);
+  for (internal::HealthyBlockKernel kernel : kernels) {
+    for (const Eigen::Vector3d& e : {Eigen::Vector3d(0, -30e-6, 0), Eigen::Vector3d(9e-6, 4e-6, 2e-6),
+                                     Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 50e-6, -1e-6)}) {
+      ExpectKernelEqualsScalarLoop(kernel, MakeHandLaw(e.x(), e.y(), e.z()));
+    }
+  }
+}
+
+TEST(HealthyBlockKernels, AreChosenForThisCpu) {
+  const internal::HealthyBlockKernel avx2 = internal::HealthyBlockAvx2();
+  EXPECT_EQ(internal::HealthyBlockKernelForThisCpu(),
+            avx2 != nullptr ? avx2 : &internal::SumHealthyBlockPortable);
+  if (avx2 == nullptr) GTEST_SKIP() << "no AVX2 on this CPU or build: the portable kernel runs";
 }
 
 }  // namespace
