@@ -121,7 +121,8 @@ class BearingForceModel {
   // CalcForce at `count` (1 ... kForceBlock) poses at once, into fx, fy, fz: the healthy sum runs
   // over the instants of a roller in SIMD lanes (rollers in roller order, so each instant's force
   // is CalcForce's bit for bit; that one-pose path stays the oracle), and a roller unloaded at
-  // every instant of the block costs no square root. With speed effects: CalcForce per pose.
+  // every instant of the block costs no square root. The lanes are AVX2 where the CPU has it,
+  // SSE2 elsewhere (internal/healthy_block.h). With speed effects: CalcForce per pose.
   static constexpr int kForceBlock = 16;
   void CalcForceBlock(const Eigen::Vector3d& e, const BearingPose* poses, int count, double* fx,
                       double* fy, double* fz) const;
