@@ -20,6 +20,7 @@
 #include "http_util.h"
 #include "plot_png.h"
 #include "srblab/api/service.h"
+#include "srblab/server/job_pool.h"
 #include "srblab/server/run_store.h"
 
 namespace srblab::server {
@@ -418,9 +419,11 @@ std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
   }
   const api::RouteInfo& info = api::FindRoute(route);
   const json normalized = api::NormalizeRequest(info.name, body);
+  JobPool pool(CoreCount(), 0);  // a sweep's cases on every core, as the server runs them
   api::JobControl control;
   if (progress) control.progress = progress;
   control.cancelled = [] { return false; };
+  control.parallel = pool.Parallel();
   const json result = api::Compute(info.name, normalized, control);
 
   std::filesystem::create_directories(options.out_dir);

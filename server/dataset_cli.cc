@@ -6,6 +6,7 @@
 
 #include "srblab/api/service.h"
 #include "srblab/server/cli.h"
+#include "srblab/server/job_pool.h"
 #include "srblab/server/run_store.h"
 
 namespace srblab::server {
@@ -50,8 +51,11 @@ void RunShard(const RunOptions& options, const json& normalized,
     store->Put(run);
   }
   const int parts = summary["parts"];
+  JobPool pool(CoreCount(), 0);
+  api::JobControl control;
+  control.parallel = pool.Parallel();
   for (int p = options.shard_index; p < parts; p += options.shard_count) {
-    const std::string bytes = api::DatasetArchivePart("datasets", summary, p);
+    const std::string bytes = api::DatasetArchivePart("datasets", summary, p, control);
     store->PutPlot(id, api::DatasetPartName(p), std::vector<uint8_t>(bytes.begin(), bytes.end()));
     if (progress) progress(static_cast<double>(p + 1) / parts);
   }
@@ -74,8 +78,10 @@ std::vector<std::filesystem::path> RunDataset(const RunOptions& options,
   std::filesystem::create_directories(options.out_dir);
   const std::filesystem::path archive = options.out_dir / "archive.tar";
   std::ofstream out(archive, std::ios::binary | std::ios::trunc);
+  JobPool pool(CoreCount(), 0);
   api::JobControl control;
   control.progress = progress;
+  control.parallel = pool.Parallel();
   control.store_part = [&out](int, const std::string& bytes) {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   };

@@ -63,7 +63,7 @@ thread_local RequestContext tls_request;
 
 int WorkerCount(const ServerOptions& o) {
   if (o.workers > 0) return o.workers;
-  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return CoreCount();
 }
 
 int HttpThreads(const ServerOptions& o) {

@@ -74,6 +74,14 @@ struct ParallelWork {
 
 }  // namespace
 
+int CoreCount() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
+
+std::function<void(std::size_t, const std::function<void(std::size_t)>&)> JobPool::Parallel() {
+  return [this](std::size_t n, const std::function<void(std::size_t)>& body) {
+    ParallelFor(n, body);
+  };
+}
+
 void JobPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>& body) {
   if (n == 0) return;
   auto work = std::make_shared<ParallelWork>();

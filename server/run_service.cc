@@ -197,9 +197,7 @@ void RunService::RunJob(const std::string& route, const nlohmann::json& normaliz
     };
     control.cancelled = [&] { return job->cancel.load(); };
     control.pack_arrays = true;  // the result goes to the store, never to the client from here
-    control.parallel = [this](std::size_t n, const std::function<void(std::size_t)>& body) {
-      pool_.ParallelFor(n, body);
-    };
+    control.parallel = pool_.Parallel();
     control.store_part = [&](int part, const std::string& bytes) {
       store_->PutPlot(id, api::DatasetPartName(part),
                       std::vector<uint8_t>(bytes.begin(), bytes.end()));
@@ -380,7 +378,10 @@ ArchiveSource RunService::Archive(const std::string& id) {
     if (auto stored = store_->GetPlot(id, api::DatasetPartName(part))) {
       return std::string(stored->begin(), stored->end());
     }
-    return api::DatasetArchivePart(route, result, part);
+    // A part not made yet (a shard still running): made here, on the idle workers too.
+    api::JobControl control;
+    control.parallel = pool_.Parallel();
+    return api::DatasetArchivePart(route, result, part, control);
   };
   return source;
 }

@@ -1,11 +1,13 @@
 #include "internal/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "internal/convert.h"
 #include "internal/routes.h"
@@ -269,11 +271,26 @@ std::string BuildDatasetPart(const json& request, int part, const JobControl& co
                    "part");
   }
   if (part == parts - 1) return TarEntry("manifest.csv", DatasetManifestCsv(request)) + TarEnd();
-  std::string out;
-  for (int i = part * kSignalsPerPart; i < std::min(count, (part + 1) * kSignalsPerPart); ++i) {
+  // The part's signals are independent (each its own seeded draw): they are simulated on the
+  // caller's workers (JobControl::parallel) and joined in file order, so the part's bytes do not
+  // depend on how many threads made them.
+  const int first = part * kSignalsPerPart;
+  const int size = std::min(count, first + kSignalsPerPart) - first;
+  std::vector<std::string> entries(size);
+  const auto build = [&](std::size_t k) {
     if (control.cancelled && control.cancelled()) throw Cancelled();
-    const DatasetItem item = DatasetItemAt(request, i);
-    out += TarEntry(FileName(request, i), SignalFile(request, item));
+    const int i = first + static_cast<int>(k);
+    entries[k] = TarEntry(FileName(request, i), SignalFile(request, DatasetItemAt(request, i)));
+  };
+  if (control.parallel) {
+    control.parallel(static_cast<std::size_t>(size), build);
+  } else {
+    for (int k = 0; k < size; ++k) build(static_cast<std::size_t>(k));
+  }
+  std::string out;
+  for (std::string& entry : entries) {
+    out += entry;
+    std::string().swap(entry);
   }
   return out;
 }

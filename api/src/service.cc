@@ -296,9 +296,10 @@ int DatasetArchiveParts(const std::string& route, const json& result) {
   return result["parts"].get<int>();
 }
 
-std::string DatasetArchivePart(const std::string& route, const json& result, int part) {
+std::string DatasetArchivePart(const std::string& route, const json& result, int part,
+                               const JobControl& control) {
   DatasetArchiveParts(route, result);
-  return internal::BuildDatasetPart(result.at("dataset"), part);
+  return internal::BuildDatasetPart(result.at("dataset"), part, control);
 }
 
 json DatasetSummary(const json& normalized) {

@@ -5,9 +5,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "srblab/api/service.h"
 
@@ -60,6 +65,39 @@ TEST(Datasets, TheSameSeedGivesAByteIdenticalArchiveAndAnotherSeedAnother) {
   ASSERT_FALSE(progress.empty());
   for (std::size_t i = 1; i < progress.size(); ++i) EXPECT_GE(progress[i], progress[i - 1]);
   EXPECT_EQ(progress.back(), 1);
+}
+
+// A part's signals made on several threads (JobControl::parallel, as the server's workers make
+// them) are the same bytes as made one after the other, and every thread did some of them.
+TEST(Datasets, APartMadeOnThreadsIsTheSameBytesAsMadeSerially) {
+  const json summary = DatasetSummary(Small(kRandom));
+  constexpr int kThreads = 3;
+  std::set<std::thread::id> workers;
+  std::mutex workers_mutex;
+  JobControl control;
+  control.parallel = [&](std::size_t n, const std::function<void(std::size_t)>& body) {
+    std::atomic<std::size_t> next = 0;
+    std::vector<std::thread> threads;
+    for (int t = 0; t < kThreads; ++t) {
+      threads.emplace_back([&] {
+        for (std::size_t i = next++; i < n; i = next++) {
+          {
+            std::lock_guard lock(workers_mutex);
+            workers.insert(std::this_thread::get_id());
+          }
+          body(i);
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));  // let each thread take some
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+  };
+  for (int p = 0; p < 2; ++p) {
+    EXPECT_EQ(DatasetArchivePart("datasets", summary, p, control),
+              DatasetArchivePart("datasets", summary, p))
+        << "part " << p;
+  }
+  EXPECT_EQ(workers.size(), static_cast<std::size_t>(kThreads));
 }
 
 // The archive's entries, read from the ustar headers (name at 0, octal size at 124).

@@ -187,7 +187,9 @@ std::string BuildWav(const std::string& route, const nlohmann::json& result,
 // tar stream. The part count and one part's bytes, from the stored result (each part is a pure
 // function of the request). @throws ApiError 404 (not a datasets result, or a part out of range).
 int DatasetArchiveParts(const std::string& route, const nlohmann::json& result);
-std::string DatasetArchivePart(const std::string& route, const nlohmann::json& result, int part);
+// control.parallel (if set) spreads the part's signals over threads; the bytes are the same.
+std::string DatasetArchivePart(const std::string& route, const nlohmann::json& result, int part,
+                               const JobControl& control = {});
 // The result of a datasets request (normalized) without making its parts: count, parts, the
 // labels' counts, the request itself (the parts are made from it).
 nlohmann::json DatasetSummary(const nlohmann::json& normalized);

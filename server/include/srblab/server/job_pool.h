@@ -19,6 +19,9 @@
 
 namespace srblab::server {
 
+// One per core this process may use (at least 1): the default worker count.
+int CoreCount();
+
 class JobPool {
  public:
   struct Task {
@@ -41,6 +44,9 @@ class JobPool {
   // queue nor take its capacity, so jobs are neither delayed nor refused for them, and a caller
   // that finds no idle worker runs everything itself (no waiting on a busy pool, no deadlock).
   void ParallelFor(std::size_t n, const std::function<void(std::size_t)>& body);
+  // ParallelFor on this pool as a function, for api::JobControl::parallel. The pool must outlive
+  // every call.
+  std::function<void(std::size_t, const std::function<void(std::size_t)>&)> Parallel();
 
   // Stops accepting, discards waiting tasks, waits for running ones and joins the workers.
   // Idempotent.
