@@ -77,9 +77,8 @@ struct ParallelWork {
 int CoreCount() { return std::max(1, static_cast<int>(std::thread::hardware_concurrency())); }
 
 std::function<void(std::size_t, const std::function<void(std::size_t)>&)> JobPool::Parallel() {
-  return [this](std::size_t n, const std::function<void(std::size_t)>& body) {
-    ParallelFor(n, body);
-  };
+  return
+      [this](std::size_t n, const std::function<void(std::size_t)>& body) { ParallelFor(n, body); };
 }
 
 void JobPool::ParallelFor(std::size_t n, const std::function<void(std::size_t)>& body) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 #include "srblab/engine/bearing_force.h"
 #include "srblab/engine/kinematics.h"
@@ -13,20 +14,8 @@ namespace srblab::api {
 namespace {
 
 using nlohmann::json;
-
-json RunRoute(const std::string& route, const json& body) {
-  return Compute(route, NormalizeRequest(route, body));
-}
-
-// The refusal of a request, whether at normalization or in the computation.
-ApiError RefusalOf(const std::string& route, const json& body) {
-  try {
-    Compute(route, NormalizeRequest(route, body));
-  } catch (const ApiError& e) {
-    return e;
-  }
-  return ApiError(0, "", "");
-}
+using route_runs::RefusalOf;
+using route_runs::RunRoute;
 
 const json kRollerDefect = {{"race", "roller"}, {"roller_index", 16}, {"position_deg", 0}};
 

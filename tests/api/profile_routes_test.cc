@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 #include "srblab/api/units.h"
 #include "srblab/engine/kinematics.h"
@@ -12,19 +13,8 @@ namespace srblab::api {
 namespace {
 
 using nlohmann::json;
-
-json RunRoute(const std::string& route, const json& body) {
-  return Compute(route, NormalizeRequest(route, body));
-}
-
-ApiError RefusalOf(const std::string& route, const json& body) {
-  try {
-    NormalizeRequest(route, body);
-  } catch (const ApiError& e) {
-    return e;
-  }
-  return ApiError(0, "", "");
-}
+using route_runs::RefusalOf;
+using route_runs::RunRoute;
 
 const json kOuterDefect = {{"race", "outer"},
                            {"position_deg", 270},

@@ -6,22 +6,15 @@
 
 #include <string>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 
 namespace srblab::api {
 namespace {
 
 using nlohmann::json;
+using route_runs::RefusalOf;
 using ::testing::HasSubstr;
-
-ApiError RefusalOf(const std::string& route, const json& body) {
-  try {
-    Compute(route, NormalizeRequest(route, body));
-  } catch (const ApiError& e) {
-    return e;
-  }
-  return ApiError(0, "", "");
-}
 
 TEST(EngineRefusals, ADefectDeeperThanItsEllipseNamesItsDepth) {
   const ApiError e = RefusalOf(

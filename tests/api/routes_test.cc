@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 #include "srblab/api/units.h"
 #include "srblab/engine/contact.h"
@@ -12,10 +13,7 @@ namespace srblab::api {
 namespace {
 
 using nlohmann::json;
-
-json RunRoute(const std::string& route, const json& body) {
-  return Compute(route, NormalizeRequest(route, body));
-}
+using route_runs::RunRoute;
 
 TEST(FrequenciesRoute, EqualsTheEngineForThePapersCase) {
   const json r = RunRoute("frequencies", json::object());

@@ -1,15 +1,13 @@
 #include <gtest/gtest.h>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 
 namespace srblab::api {
 namespace {
 
 using nlohmann::json;
-
-json RunRoute(const std::string& route, const json& body) {
-  return Compute(route, NormalizeRequest(route, body));
-}
+using route_runs::RunRoute;
 
 std::string RefusedField(const std::string& route, const json& body) {
   try {

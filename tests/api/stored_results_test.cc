@@ -9,17 +9,15 @@
 #include <string>
 #include <vector>
 
+#include "route_runs.h"
 #include "srblab/api/service.h"
 
 namespace srblab::api {
 namespace {
 
 using nlohmann::json;
+using route_runs::RunRoute;
 using ::testing::HasSubstr;
-
-json RunRoute(const std::string& route, const json& body) {
-  return Compute(route, NormalizeRequest(route, body));
-}
 
 // A short force profile that keeps every array, roller loads included.
 json SmallForceProfile() {

@@ -173,8 +173,9 @@ TEST(HealthyBlockKernels, EachLaneEqualsTheScalarLoopBitForBit) {
   std::vector<internal::HealthyBlockKernel> kernels = {&internal::SumHealthyBlockPortable};
   if (internal::HealthyBlockKernel avx2 = internal::HealthyBlockAvx2()) kernels.push_back(avx2);
   for (internal::HealthyBlockKernel kernel : kernels) {
-    for (const Eigen::Vector3d& e : {Eigen::Vector3d(0, -30e-6, 0), Eigen::Vector3d(9e-6, 4e-6, 2e-6),
-                                     Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 50e-6, -1e-6)}) {
+    for (const Eigen::Vector3d& e :
+         {Eigen::Vector3d(0, -30e-6, 0), Eigen::Vector3d(9e-6, 4e-6, 2e-6),
+          Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0, 50e-6, -1e-6)}) {
       ExpectKernelEqualsScalarLoop(kernel, MakeHandLaw(e.x(), e.y(), e.z()));
     }
   }

@@ -88,8 +88,8 @@ TEST_F(JobsTest, ProgressGoesFromZeroToOne) {
 
   // Held before its last step: running, most of the way.
   // Wait for the held step itself: a poll can land between 0.9 and 0.95.
-  constexpr double kHeldProgress = static_cast<double>(ControlledJob::kSteps - 1) /
-                                   ControlledJob::kSteps;
+  constexpr double kHeldProgress =
+      static_cast<double>(ControlledJob::kSteps - 1) / ControlledJob::kSteps;
   json run = WaitForStatus(id, "running");
   for (int i = 0; i < 2000 && run["progress"].get<double>() < kHeldProgress - 1e-12; ++i) {
     std::this_thread::sleep_for(1ms);

@@ -19,7 +19,7 @@ struct HealthyBlockLaw {
   const double* base_sin;  // sin β_ji at cage angle 0
   const double* axial0;    // s_j A0 sin φ0, per roller (m)
   int rollers;
-  double radial0;    // A0 cos φ0 (m)
+  double radial0;     // A0 cos φ0 (m)
   double ex, ey, ez;  // displacement (m)
   double offset;      // r_out + r_in − d_r (m): A_ji beyond it is a compression
   double stiffness;   // k_tot (N/m^1.5)
