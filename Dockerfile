@@ -1,7 +1,8 @@
 # srblab container image: multi-stage on Debian 12 (bookworm).
 # The build stage installs the one package list (scripts/install-deps.sh), builds Release and
 # runs the test suite (the sanitizer pass of scripts/test.sh is left to CI); it needs no network
-# but apt's. The runtime stage carries only the runtime libraries, the binary, fonts and
+# but apt's, so the one test labelled `network` (the OpenAPI lint, which installs its linter
+# from the npm registry) is left to CI too. The runtime stage carries only the runtime libraries, the binary, fonts and
 # examples, and runs as a non-root user. The image is built and run by hand, not in CI:
 # scripts/container-test.sh builds it with podman or docker and checks the running container
 # (docs/DEPLOY.md "Build and test the image").
@@ -14,7 +15,7 @@ RUN bash scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSRBLAB_WERROR=ON -DSRBLAB_BUILD_BENCH=OFF \
  && cmake --build build -j"$(nproc)" \
- && ctest --test-dir build --output-on-failure -j"$(nproc)"
+ && ctest --test-dir build --output-on-failure -j"$(nproc)" -LE network
 
 FROM debian:bookworm AS runtime
 COPY scripts/install-deps.sh /tmp/install-deps.sh

@@ -101,11 +101,13 @@ endif()
 # recommended rules; the linter is pinned in tests/openapi/package*.json and installed with
 # npm ci into the build tree on the first run (Debian's nodejs and npm, scripts/install-deps.sh).
 # An unreachable npm registry fails the test. Once per build type: not in sanitized builds.
+# Labelled `network`: the only test that needs more than loopback and apt (the Dockerfile's
+# build stage, whose network reaches apt's mirror and nothing more, leaves it out with -LE).
 if(TARGET srblab AND Python3_FOUND AND NOT SRBLAB_SANITIZE)
   add_test(NAME OpenApi.RedoclyLint
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/openapi/lint.sh $<TARGET_FILE:srblab>
                    ${CMAKE_BINARY_DIR}/openapi-lint)
-  set_tests_properties(OpenApi.RedoclyLint PROPERTIES TIMEOUT 600)
+  set_tests_properties(OpenApi.RedoclyLint PROPERTIES TIMEOUT 600 LABELS network)
 endif()
 
 # Slow, idle and many clients (bench/hostile_clients.py --check, docs/RELIABILITY.md "Slow, idle
