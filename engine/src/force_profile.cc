@@ -165,6 +165,14 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
   const bool varying = motion.HasVaryingCageSpeed();
   const double cage_speed = motion.constant_cage_speed();
   const RingSpeeds speeds = spec.speeds;
+  const double sample_rate = spec.sample_rate;
+  const auto pose_at = [&](int sample) {
+    const double t = sample / sample_rate;
+    return varying ? motion.PoseAt(t)
+                   : BearingPose{.cage_angle = cage_speed * t,
+                                 .inner_ring_angle = speeds.inner * t,
+                                 .outer_ring_angle = speeds.outer * t};
+  };
   out.fx.resize(n);
   out.fy.resize(n);
   out.fz.resize(n);
@@ -181,13 +189,7 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
     }
     const int count = std::min(BearingForceModel::kForceBlock, n - i);
     std::array<BearingPose, BearingForceModel::kForceBlock> poses;
-    for (int j = 0; j < count; ++j) {
-      const double t = (i + j) / spec.sample_rate;
-      poses[j] = varying ? motion.PoseAt(t)
-                         : BearingPose{.cage_angle = cage_speed * t,
-                                       .inner_ring_angle = speeds.inner * t,
-                                       .outer_ring_angle = speeds.outer * t};
-    }
+    for (int j = 0; j < count; ++j) poses[j] = pose_at(i + j);
     model.CalcForceBlock(e, poses.data(), count, &out.fx(i), &out.fy(i), &out.fz(i));
     done = i + count;
   }
@@ -196,12 +198,7 @@ ForceProfile CalcForceProfile(const ForceProfileSpec& spec, const ProgressCallba
       out.cancelled = true;
       break;
     }
-    const double t = i / spec.sample_rate;
-    const BearingPose pose = varying ? motion.PoseAt(t)
-                                     : BearingPose{.cage_angle = cage_speed * t,
-                                                   .inner_ring_angle = speeds.inner * t,
-                                                   .outer_ring_angle = speeds.outer * t};
-    const Eigen::Vector3d f = model.CalcForceAndRollerLoads(e, pose, &loads);
+    const Eigen::Vector3d f = model.CalcForceAndRollerLoads(e, pose_at(i), &loads);
     out.roller_loads.row(i) = loads.head(rollers).matrix().transpose();
     out.fx(i) = f.x();
     out.fy(i) = f.y();
