@@ -266,19 +266,12 @@ void RunService::Pin(const std::string& id, bool pinned) {
   if (!pinned) ApplyRetention(id);
 }
 
-RunService::CancelOutcome RunService::CancelActive(const std::string& id, ActiveJob& job) {
+bool RunService::CancelActive(const std::string& id, ActiveJob& job) {
   job.cancel = true;
   int expected = kWaiting;
-  if (job.state.compare_exchange_strong(expected, kCancelledBeforeStart)) {
-    store_->Finish(id, RunStatus::kCancelled, std::nullopt, std::nullopt);
-    return CancelOutcome::kCancelled;
-  }
-  // A job is stored as finished a moment before its worker forgets it: that one is finished.
-  if (const std::optional<RunState> state = store_->GetState(id);
-      state && IsFinished(state->status)) {
-    return CancelOutcome::kFinished;
-  }
-  return CancelOutcome::kCancelRequested;
+  if (!job.state.compare_exchange_strong(expected, kCancelledBeforeStart)) return false;
+  store_->Finish(id, RunStatus::kCancelled, std::nullopt, std::nullopt);
+  return true;
 }
 
 RunService::CancelOutcome RunService::Cancel(const std::string& id) {
@@ -287,10 +280,12 @@ RunService::CancelOutcome RunService::Cancel(const std::string& id) {
     std::lock_guard lock(jobs_mutex_);
     if (auto it = active_.find(id); it != active_.end()) job = it->second;
   }
-  if (job) return CancelActive(id, *job);
+  if (job && CancelActive(id, *job)) return CancelOutcome::kCancelled;
   const std::optional<RunState> state = store_->GetState(id);
   if (!state) return CancelOutcome::kNotFound;
+  // A job of this process is stored as finished a moment before its worker forgets it.
   if (IsFinished(state->status)) return CancelOutcome::kFinished;
+  if (job) return CancelOutcome::kCancelRequested;  // running here: it polls its flag
   // Queued or running on another replica sharing the store: it sees the flag and stops.
   return store_->RequestCancel(id) ? CancelOutcome::kCancelRequested : CancelOutcome::kFinished;
 }

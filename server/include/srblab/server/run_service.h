@@ -133,8 +133,9 @@ class RunService {
   void RunJob(const std::string& route, const nlohmann::json& normalized, const std::string& id,
               const std::shared_ptr<ActiveJob>& job);
   void Forget(const std::string& id);
-  // Cancels a job of this process: at once if it waits, else by its flag.
-  CancelOutcome CancelActive(const std::string& id, ActiveJob& job);
+  // Cancels a job of this process: at once if it waits (true: recorded cancelled), else by its
+  // flag (false).
+  bool CancelActive(const std::string& id, ActiveJob& job);
   // Evicts down to the retention limits, never `keep`; a store failure is logged, not thrown
   // (the run itself was stored).
   void ApplyRetention(const std::string& keep);
