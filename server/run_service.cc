@@ -323,35 +323,33 @@ std::vector<uint8_t> RunService::RenderPlot(const RunRecord& run, const std::str
   return png;
 }
 
-std::string RunService::Csv(const std::string& id, const std::string& name, std::string* route) {
-  auto run = store_->Get(id, true);
+RunRecord RunService::DoneRunWithResult(const std::string& id, const char* what) {
+  std::optional<RunRecord> run = store_->Get(id, true);
   if (!run) throw MissingRun(id);
   if (run->status != RunStatus::kDone || !run->result) {
-    throw api::ApiError(
-        409, "run_not_done",
-        std::string("run is ") + RunStatusName(run->status) + "; data exists once it is done",
-        "id");
+    throw api::ApiError(409, "run_not_done",
+                        std::string("run is ") + RunStatusName(run->status) + "; " + what +
+                            " exists once it is done",
+                        "id");
   }
-  if (!Contains(api::DataNames(run->route, *run->result), name)) {
+  return std::move(*run);
+}
+
+std::string RunService::Csv(const std::string& id, const std::string& name, std::string* route) {
+  const RunRecord run = DoneRunWithResult(id, "data");
+  if (!Contains(api::DataNames(run.route, *run.result), name)) {
     throw api::ApiError(404, "unknown_data",
-                        "run " + id + " (" + run->route + ") has no table '" + name + "'", "name");
+                        "run " + id + " (" + run.route + ") has no table '" + name + "'", "name");
   }
-  if (route) *route = run->route;
-  return api::BuildCsv(run->route, *run->result, name);
+  if (route) *route = run.route;
+  return api::BuildCsv(run.route, *run.result, name);
 }
 
 std::string RunService::Wav(const std::string& id, const std::string& name,
                             api::WavEncoding encoding, std::string* route) {
-  auto run = store_->Get(id, true);
-  if (!run) throw MissingRun(id);
-  if (run->status != RunStatus::kDone || !run->result) {
-    throw api::ApiError(
-        409, "run_not_done",
-        std::string("run is ") + RunStatusName(run->status) + "; audio exists once it is done",
-        "id");
-  }
-  if (route) *route = run->route;
-  return api::BuildWav(run->route, *run->result, name, encoding);
+  const RunRecord run = DoneRunWithResult(id, "audio");
+  if (route) *route = run.route;
+  return api::BuildWav(run.route, *run.result, name, encoding);
 }
 
 ArchiveSource RunService::Archive(const std::string& id) {

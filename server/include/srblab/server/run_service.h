@@ -136,6 +136,9 @@ class RunService {
   // Cancels a job of this process: at once if it waits (true: recorded cancelled), else by its
   // flag (false).
   bool CancelActive(const std::string& id, ActiveJob& job);
+  // A done run with its result. @throws api::ApiError 404/410 (MissingRun), 409 ("<what>
+  // exists once it is done").
+  RunRecord DoneRunWithResult(const std::string& id, const char* what);
   // Evicts down to the retention limits, never `keep`; a store failure is logged, not thrown
   // (the run itself was stored).
   void ApplyRetention(const std::string& keep);
