@@ -102,7 +102,7 @@ std::string FileName(const json& request, int index) {
 }
 
 std::string SignalFile(const json& request, const DatasetItem& item) {
-  const SimulatedSensor s = SimulateSensor(item.signal_request);
+  const SimulatedSensor s = SimulateSensor(DatasetSignalRequest(request, item));
   const std::vector<double>& y = s.sensor.output;
   if (request["format"] == "wav") {
     return WriteWavSignal(y, s.sample_rate, WavEncoding::kFloat,
@@ -200,7 +200,7 @@ json CompleteDataset(json request) {
   return request;
 }
 
-DatasetItem DatasetItemAt(const json& request, int index) {
+DatasetItem DatasetDrawAt(const json& request, int index) {
   const json& axes = request["axes"];
   const std::uint64_t seed = SplitMix64(request["seed"].get<std::uint64_t>() * 0x100000000ull +
                                         static_cast<std::uint64_t>(index));
@@ -234,6 +234,13 @@ DatasetItem DatasetItemAt(const json& request, int index) {
   item.label = LabelOf(fault);
   const std::uint64_t noise_seed = SplitMix64(seed) >> 11;  // within 2^53, JSON-exact
   p["noise_seed"] = noise_seed;
+  return item;
+}
+
+json DatasetSignalRequest(const json& request, const DatasetItem& item) {
+  const json& p = item.parameters;
+  const std::string fault = p["fault"];
+  const std::uint64_t noise_seed = p["noise_seed"];
   json profile = {{"bearing", request["bearing"]},
                   {"speed_rpm", p["speed_rpm"]},
                   {"duration_s", request["duration_s"]},
@@ -251,13 +258,11 @@ DatasetItem DatasetItemAt(const json& request, int index) {
   if (p["slip"].get<double>() != 0) {
     profile["cage_slip"] = {{"mean", p["slip"]}, {"spread", 0}, {"seed", noise_seed & 0xFFFFFFFF}};
   }
-  item.signal_request =
-      NormalizeRequest("signal", {{"force_profile", profile},
-                                  {"modes", {{{"frequency_hz", p["resonance_hz"]}}}},
-                                  {"snr_db", p["snr_db"]},
-                                  {"seed", noise_seed},
-                                  {"include", json::array()}});
-  return item;
+  return NormalizeRequest("signal", {{"force_profile", profile},
+                                     {"modes", {{{"frequency_hz", p["resonance_hz"]}}}},
+                                     {"snr_db", p["snr_db"]},
+                                     {"seed", noise_seed},
+                                     {"include", json::array()}});
 }
 
 int DatasetPartCount(const json& request) {
@@ -280,7 +285,7 @@ std::string BuildDatasetPart(const json& request, int part, const JobControl& co
   const auto build = [&](std::size_t k) {
     if (control.cancelled && control.cancelled()) throw Cancelled();
     const int i = first + static_cast<int>(k);
-    entries[k] = TarEntry(FileName(request, i), SignalFile(request, DatasetItemAt(request, i)));
+    entries[k] = TarEntry(FileName(request, i), SignalFile(request, DatasetDrawAt(request, i)));
   };
   if (control.parallel) {
     control.parallel(static_cast<std::size_t>(size), build);
@@ -301,7 +306,7 @@ std::string DatasetManifestCsv(const json& request) {
   names.push_back("noise_seed");
   std::vector<json> columns(names.size(), json::array());
   for (int i = 0; i < DatasetCount(request); ++i) {
-    const DatasetItem item = DatasetItemAt(request, i);
+    const DatasetItem item = DatasetDrawAt(request, i);
     columns[0].push_back(FileName(request, i));
     columns[1].push_back(item.label);
     for (std::size_t c = 2; c < names.size(); ++c) {

@@ -305,7 +305,7 @@ std::string DatasetArchivePart(const std::string& route, const json& result, int
 json DatasetSummary(const json& normalized) {
   json labels = json::object();
   for (int i = 0; i < internal::DatasetCount(normalized); ++i) {
-    const std::string label = internal::DatasetItemAt(normalized, i).label;
+    const std::string label = internal::DatasetDrawAt(normalized, i).label;
     labels[label] = labels.value(label, 0) + 1;
   }
   return {{"count", internal::DatasetCount(normalized)},

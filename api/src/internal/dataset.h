@@ -26,10 +26,13 @@ nlohmann::json CompleteDataset(nlohmann::json request);
 struct DatasetItem {
   nlohmann::json parameters;  // {fault, position_deg, length_mm, depth_mm, speed_rpm, ...}
   std::string label;          // the verdict a diagnosis should give: healthy, outer_race, ...
-  nlohmann::json signal_request;
 };
 int DatasetCount(const nlohmann::json& request);
-DatasetItem DatasetItemAt(const nlohmann::json& request, int index);
+// Signal `index`'s draw: its parameters (noise_seed included) and label, without normalizing its
+// signal request, which is all that the manifest and the label counts need.
+DatasetItem DatasetDrawAt(const nlohmann::json& request, int index);
+// The normalized POST /v1/signal request that makes the item's signal.
+nlohmann::json DatasetSignalRequest(const nlohmann::json& request, const DatasetItem& item);
 
 // Number of parts, the last one being the manifest's.
 int DatasetPartCount(const nlohmann::json& request);
