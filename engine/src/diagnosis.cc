@@ -298,8 +298,10 @@ void LowPass(std::vector<double>& e, double rate, double cutoff_hz) {
   const HalfSpectrum f = internal::ForwardHalfSpectrum(e, rate);
   int lo = 0, hi = 0;
   internal::BandBins(f, 0, cutoff_hz, &lo, &hi);
+  // From bin 0, not BandBins' lowest band bin (1): BandEnvelope moves bin lo to 0 Hz, so starting
+  // at 1 shifted every line down by one bin. Bin 0 is zero (the mean is removed).
   const std::vector<std::complex<double>> z =
-      internal::BandEnvelope(f, lo, hi, static_cast<int>(e.size()));
+      internal::BandEnvelope(f, 0, hi, static_cast<int>(e.size()));
   for (size_t j = 0; j < e.size(); ++j) e[j] = z[j].real();
 }
 
