@@ -345,9 +345,10 @@ OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x
   FamilyFit fit = FitFaultFamilies(o.envelope_spectrum, o.orders, options);
   Diagnosis od;
   od.families = std::move(fit.families);
-  od.envelope_spectrum = o.envelope_spectrum;
+  od.envelope_spectrum = std::move(o.envelope_spectrum);  // lent to Decide, not copied
   od.band = band;
   Decide(od, "orders");
+  o.envelope_spectrum = std::move(od.envelope_spectrum);
   o.families = std::move(od.families);
   o.background = std::move(fit.background);
   o.shaft_order = fit.shaft_hz;
