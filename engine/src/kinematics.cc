@@ -125,12 +125,6 @@ double BearingMotion::KinematicCageSpeedAt(double t) const {
   return 0.5 * (inner_speed_->SpeedAt(t) * (1 - gamma_) + speeds_.outer * (1 + gamma_));
 }
 
-double BearingMotion::KinematicCageSpeedOver(double t0, double t1) const {
-  if (!inner_speed_) return kinematic_;
-  const double inner = inner_speed_->AngleAt(t1) - inner_speed_->AngleAt(t0);
-  return 0.5 * (inner * (1 - gamma_) / (t1 - t0) + speeds_.outer * (1 + gamma_));
-}
-
 BearingPose BearingMotion::PoseOnProfile(double t) const {
   const double inner = inner_speed_->AngleAt(t);
   const double outer = speeds_.outer * t;

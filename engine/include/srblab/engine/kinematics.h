@@ -107,9 +107,6 @@ class BearingMotion {
   }
   double CageSpeedAt(double t) const;                         // ω_c(t), in rad/s
   double kinematic_cage_speed() const { return kinematic_; }  // ω_c without slip, in rad/s
-  // Mean kinematic (unslipped) cage speed over [t0, t1], in rad/s: kinematic_cage_speed()
-  // without a profile.
-  double KinematicCageSpeedOver(double t0, double t1) const;
   // True when the cage speed varies (a slip with a spread, or a speed profile); else it is
   // constant_cage_speed().
   bool HasVaryingCageSpeed() const { return !steps_.empty() || inner_speed_.has_value(); }
