@@ -173,7 +173,6 @@ class SqliteRunStore final : public RunStore {
   }
   ~SqliteRunStore() override {
     checkpointer_.reset();  // before the close, which checkpoints what is left
-    get_state_.reset();     // finalized before the connection closes
     prepared_.clear();
     sqlite3_close(db_);
   }
@@ -228,21 +227,13 @@ class SqliteRunStore final : public RunStore {
     std::lock_guard lock(mutex_);
     // Kept prepared: it runs before every cached response (preparing costs about as much as
     // the lookup itself).
-    if (!get_state_) {
-      get_state_ = std::make_unique<Statement>(
-          db_, "SELECT route, status, pinned, cancel_requested FROM runs WHERE id = ?1");
-    }
-    Statement& s = *get_state_;
-    s.Bind(1, id);
-    std::optional<RunState> state;
-    if (s.Step()) {
-      state = RunState{.route = s.Text(0),
-                       .status = ParseRunStatus(s.Text(1)),
-                       .pinned = s.Int(2) != 0,
-                       .cancel_requested = s.Int(3) != 0};
-    }
-    s.Reset();  // a statement left mid-result would hold its read transaction open
-    return state;
+    Use s(Prepared("SELECT route, status, pinned, cancel_requested FROM runs WHERE id = ?1"));
+    s->Bind(1, id);
+    if (!s->Step()) return std::nullopt;
+    return RunState{.route = s->Text(0),
+                    .status = ParseRunStatus(s->Text(1)),
+                    .pinned = s->Int(2) != 0,
+                    .cancel_requested = s->Int(3) != 0};
   }
 
   bool UpdateProgress(const std::string& id, RunStatus status, double progress) override {
@@ -536,7 +527,6 @@ class SqliteRunStore final : public RunStore {
 
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
-  std::unique_ptr<Statement> get_state_;  // GetState's statement, prepared once
   std::unordered_map<const char*, std::unique_ptr<Statement>> prepared_;  // see Prepared
   std::unique_ptr<sqlite::WalCheckpointer> checkpointer_;
 };
