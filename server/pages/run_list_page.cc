@@ -14,13 +14,6 @@ using nlohmann::json;
 
 namespace {
 
-bool IsScalarArrayOf(const json& value) {
-  for (const json& v : value) {
-    if (v.is_structured()) return false;
-  }
-  return true;
-}
-
 // The leaves of `value` that differ from their defaults. `def` is the default of this node: the
 // route's normalized empty request where there is one (defaults filled and completed, e.g. a
 // catalog bearing's dimensions), else the schema's own defaults.
@@ -46,7 +39,7 @@ void Differences(const json& schema, const json& value, const json* def, const s
     }
     return;
   }
-  if (type == "array" && value.is_array() && !IsScalarArrayOf(value) && schema.contains("items")) {
+  if (type == "array" && value.is_array() && !IsScalarArray(value) && schema.contains("items")) {
     for (std::size_t i = 0; i < value.size(); ++i) {
       const json* child = def && def->is_array() && i < def->size() ? &(*def)[i] : nullptr;
       Differences(schema["items"], value[i], child, path + "[" + std::to_string(i) + "]", out);

@@ -113,15 +113,11 @@ std::string DownloadsHtml(const json& run) {
   return html + "</ul></section>\n";
 }
 
-std::string QueryValue(const json& v) {
-  return v.is_string() ? json(v.get<std::string>()).dump() : v.dump();
-}
-
 // The request as a query string, every value JSON (the CSV upload's other fields).
 std::string QueryOf(const json& request, const std::string& skip) {
   httplib::Params params;
   for (const auto& [k, v] : request.items()) {
-    if (k != skip) params.emplace(k, QueryValue(v));
+    if (k != skip) params.emplace(k, v.dump());
   }
   return httplib::detail::params_to_query_str(params);
 }

@@ -22,14 +22,6 @@ std::string Join(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
 }
 
-bool IsScalarArray(const json& v) {
-  if (!v.is_array()) return false;
-  for (const json& x : v) {
-    if (x.is_structured()) return false;
-  }
-  return true;
-}
-
 // A value a table cell can hold: a scalar or an array of scalars.
 bool IsCell(const json& v) { return !v.is_structured() || IsScalarArray(v); }
 
@@ -138,6 +130,14 @@ std::string Section(const std::string& name, const json& value, int depth) {
 }
 
 }  // namespace
+
+bool IsScalarArray(const json& v) {
+  if (!v.is_array()) return false;
+  for (const json& x : v) {
+    if (x.is_structured()) return false;
+  }
+  return true;
+}
 
 std::string ValueText(const json& value) {
   if (value.is_null()) return "null";

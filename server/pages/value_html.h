@@ -18,6 +18,9 @@ std::string ParameterTableHtml(const nlohmann::json& request);
 // cases) as tables, nested ones as sections. Big numeric arrays are counted, not shown.
 std::string ResultHtml(const nlohmann::json& result);
 
+// An array of scalars only (false for anything but an array).
+bool IsScalarArray(const nlohmann::json& v);
+
 // "defects[0].depth_mm" as the parameter table shows a path: the last name with its unit.
 std::string PathLabel(const std::string& path);
 
