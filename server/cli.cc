@@ -87,15 +87,11 @@ bool SafeName(const std::string& name) {
   return std::regex_match(name, kName);
 }
 
-bool Accepts(const api::RouteInfo& route, api::MediaType type) {
-  return std::find(route.accepts.begin(), route.accepts.end(), type) != route.accepts.end();
-}
-
 // "diagnose": the routes that take a signal file of this type, for the usage message.
 std::string RouteNamesAccepting(api::MediaType type) {
   std::string names;
   for (const api::RouteInfo& r : api::ComputeRoutes()) {
-    if (Accepts(r, type)) names += (names.empty() ? "" : ", ") + r.name;
+    if (Accepts(r.accepts, type)) names += (names.empty() ? "" : ", ") + r.name;
   }
   return names;
 }
@@ -387,7 +383,7 @@ std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
   json reference;  // an example's printed values, drawn over its plot (docs/VALIDATION.md)
   std::string route = options.route;
   if (const auto type = SignalFileType(options.request_file)) {
-    if (route.empty() || !Accepts(api::FindRoute(route), *type)) {
+    if (route.empty() || !Accepts(api::FindRoute(route).accepts, *type)) {
       throw UsageError("run: a " + options.request_file.extension().string() +
                        " signal needs --route with one of: " + RouteNamesAccepting(*type));
     }

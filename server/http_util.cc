@@ -104,11 +104,11 @@ std::optional<api::MediaType> SignalMediaType(const std::string& type) {
   return std::nullopt;
 }
 
+}  // namespace
+
 bool Accepts(const std::vector<api::MediaType>& accepts, api::MediaType type) {
   return std::find(accepts.begin(), accepts.end(), type) != accepts.end();
 }
-
-}  // namespace
 
 // A query parameter's value as JSON: a number or literal if it parses as one; a JSON object,
 // array or string if it is one (how a page sends the other fields of an uploaded signal:

@@ -42,6 +42,8 @@ nlohmann::json FieldsFromParameters(const std::multimap<std::string, std::string
 const char* MediaTypeName(api::MediaType type);
 // True if the Accept header lists image/png (a browser's "image/apng" or "*/*" does not count).
 bool AcceptsPng(const httplib::Request& req);
+// Whether a route's body media types (api::RouteInfo::accepts) hold `type`.
+bool Accepts(const std::vector<api::MediaType>& accepts, api::MediaType type);
 // The body of a compute request as its JSON request, by Content-Type among `accepts`: JSON as
 // it is (an empty body is {}); CSV, WAV (audio/wav, audio/x-wav, audio/wave, audio/vnd.wave) and
 // FLAC (audio/flac, audio/x-flac) as a measured signal with the other fields from the query

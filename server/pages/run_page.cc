@@ -129,8 +129,7 @@ std::string CurlHtml(const json& run, const PageContext& page) {
   const std::string curl =
       std::string("curl -s") + (page.auth ? " -H \"Authorization: Bearer $SRBLAB_TOKEN\"" : "");
   const std::string body = request.dump(-1, ' ', false, json::error_handler_t::replace);
-  bool csv = false;
-  for (api::MediaType t : info.accepts) csv = csv || t == api::MediaType::kCsv;
+  const bool csv = Accepts(info.accepts, api::MediaType::kCsv);
   std::string line, note;
   if (body.size() > kMaxInlineCurlBytes && csv && request.contains("signal")) {
     line = curl + " " + ShellQuote(page.base_url + info.path + "?" + QueryOf(request, "signal")) +
