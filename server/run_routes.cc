@@ -95,11 +95,7 @@ void SendBody(httplib::Response& res, int status, const std::string& body) {
 // A route whose results are not stored (cheap closed forms): computed and answered.
 void ComputeUnstored(const api::RouteInfo& info, const json& normalized, bool want_png,
                      httplib::Response& res) {
-  api::ComputeTimes times;
-  api::JobControl control;
-  control.times = &times;
-  const json result = api::Compute(info.name, normalized, control);
-  AddComputeTimes(times);
+  const json result = ComputeTimed(info.name, normalized);
   if (want_png) {
     StageTimer timer(Stage::kRender);
     SendPng(res, RenderPlotPng(info.name, result, info.main_plot), info.name, "00000000",

@@ -102,12 +102,9 @@ RunRecord RunService::RunInstant(const api::RouteInfo& route, const nlohmann::js
   run.id = id;
   run.route = route.name;
   run.request = normalized;
-  api::ComputeTimes times;
   api::JobControl control;
-  control.times = &times;
   control.pack_arrays = pack_arrays;
-  run.result = api::Compute(route.name, normalized, control);
-  AddComputeTimes(times);
+  run.result = ComputeTimed(route.name, normalized, control);
   run.status = RunStatus::kDone;
   run.progress = 1;
   run.created_ms = run.updated_ms = NowMs();

@@ -109,10 +109,15 @@ void AddStage(Stage stage, double seconds) {
   if (tls_timing.active && seconds > 0) tls_timing.seconds[static_cast<int>(stage)] += seconds;
 }
 
-void AddComputeTimes(const api::ComputeTimes& times) {
+nlohmann::json ComputeTimed(const std::string& route, const nlohmann::json& normalized,
+                            api::JobControl control) {
+  api::ComputeTimes times;
+  control.times = &times;
+  nlohmann::json result = api::Compute(route, normalized, control);
   AddStage(Stage::kCompute, times.compute_s);
   AddStage(Stage::kSpectra, times.spectra_s);
   AddStage(Stage::kEncode, times.encode_s);
+  return result;
 }
 
 std::string FinishRequestTiming() {

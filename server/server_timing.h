@@ -32,8 +32,10 @@ enum class Stage { kParse, kValidate, kCompute, kSpectra, kStore, kEncode, kRend
 void BeginRequestTiming();
 // Adds a duration (in s) measured by someone else to a stage of this thread's request.
 void AddStage(Stage stage, double seconds);
-// Adds what an api::Compute call reported (compute, spectra, encode).
-void AddComputeTimes(const api::ComputeTimes& times);
+// api::Compute with its stage times (compute, spectra, encode) added to this thread's request;
+// control.times is set here.
+nlohmann::json ComputeTimed(const std::string& route, const nlohmann::json& normalized,
+                            api::JobControl control = {});
 // The Server-Timing header value of this thread's request (every stage, zeros included, then
 // total), and stops timing it.
 std::string FinishRequestTiming();
