@@ -58,6 +58,13 @@ std::vector<std::complex<double>> BandEnvelope(const HalfSpectrum& x, int lo, in
   return z;
 }
 
+std::vector<double> SquaredBandEnvelope(const HalfSpectrum& x, int lo, int hi, int m) {
+  const std::vector<std::complex<double>> z = BandEnvelope(x, lo, hi, m);
+  std::vector<double> e(m);
+  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
+  return e;
+}
+
 double ComplexKurtosis(std::span<const std::complex<double>> z) {
   double m2 = 0, m4 = 0;
   for (const std::complex<double>& v : z) {

@@ -72,10 +72,8 @@ void Validate(const DiagnosisSpec& spec) {
 // it is not aliased), then its Hann amplitude spectrum at m / T samples per second.
 Spectrum SquaredEnvelopeSpectrum(const HalfSpectrum& x, int lo, int hi) {
   const int m = internal::SmoothFftSize(2 * (hi - lo));
-  const std::vector<std::complex<double>> z = internal::BandEnvelope(x, lo, hi, m);
-  std::vector<double> e(m);
-  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
-  return CalcAmplitudeSpectrum(e, x.sample_rate * m / x.n, Window::kHann);
+  return CalcAmplitudeSpectrum(internal::SquaredBandEnvelope(x, lo, hi, m), x.sample_rate * m / x.n,
+                               Window::kHann);
 }
 
 int ArMaxOrder(const DiagnosisSpec& spec) {
@@ -319,9 +317,7 @@ OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x
   o.mean_shaft_hz = (theta.back() - theta.front()) * fs / (turn * (theta.size() - 1));
   // The band's squared envelope in time, where the resonance it demodulates is fixed.
   const int m = internal::SmoothFftSize(kEnvelopeOversampling * 2 * (hi - lo));
-  const std::vector<std::complex<double>> z = internal::BandEnvelope(x, lo, hi, m);
-  std::vector<double> e(m);
-  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
+  std::vector<double> e = internal::SquaredBandEnvelope(x, lo, hi, m);
   const double rate = fs * m / x.n, width_hz = (hi - lo) * fs / x.n;
   o.revolutions = (theta.back() - theta.front()) / turn;
   // |z|² holds frequencies up to the band's width: at the slowest speed, width / f_min orders.

@@ -128,9 +128,7 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
   s.band_low_hz = lo * x.sample_rate / x.n;
   s.band_high_hz = hi * x.sample_rate / x.n;
   const int m = SmoothFftSize(kEnvelopeOversampling * 2 * (hi - lo));
-  const std::vector<std::complex<double>> z = BandEnvelope(x, lo, hi, m);
-  std::vector<double> e(m);
-  for (int j = 0; j < m; ++j) e[j] = std::norm(z[j]);
+  const std::vector<double> e = SquaredBandEnvelope(x, lo, hi, m);
   const double step = x.n / (x.sample_rate * m), width_hz = (hi - lo) * x.sample_rate / x.n;
   // The pair must be shorter than half the period: beyond, it is the next pair's exit-to-entry.
   const int max_lag = static_cast<int>(0.5 / (fault->found_hz * step));

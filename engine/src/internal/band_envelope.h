@@ -32,6 +32,8 @@ int SmoothFftSize(int n);
 
 // Complex envelope of bins [lo, hi) on m points (m ≥ hi − lo), scaled as in the header comment.
 std::vector<std::complex<double>> BandEnvelope(const HalfSpectrum& x, int lo, int hi, int m);
+// |z|² of the same: the band's squared envelope on m points.
+std::vector<double> SquaredBandEnvelope(const HalfSpectrum& x, int lo, int hi, int m);
 
 // Kurtosis of a complex envelope, E|z|⁴ / (E|z|²)² − 2: 0 for circular complex Gaussian noise,
 // −1 for a constant-modulus tone, large for impulses (Antoni 2006, eq. 9). 0 for a zero signal.
