@@ -88,7 +88,7 @@ json ForceProfileResultToJson(const engine::ForceProfileAnalysis& a,
   engine::RingSpeeds mean_speeds = spec.speeds;
   if (spec.speed_profile) {
     const double duration = p.sample_count / p.sample_rate;
-    mean_speeds.inner = spec.speed_profile->AngleAt(duration) / duration;
+    mean_speeds.inner = spec.speed_profile->MeanSpeed(0, duration);
     out["shaft_speed"] = ShaftSpeedToJson(*spec.speed_profile, 0, duration);
     out["orders"] = OrdersToJson(p.frequencies);
   }

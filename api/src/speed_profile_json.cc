@@ -95,7 +95,7 @@ json ShaftSpeedToJson(const engine::SpeedProfile& profile, double t0, double t1)
           {"end_rpm", units::RadSToRpm(profile.SpeedAt(t1))},
           {"min_rpm", units::RadSToRpm(profile.MinSpeed(t0, t1))},
           {"max_rpm", units::RadSToRpm(profile.MaxSpeed(t0, t1))},
-          {"mean_rpm", units::RadSToRpm((profile.AngleAt(t1) - profile.AngleAt(t0)) / (t1 - t0))}};
+          {"mean_rpm", units::RadSToRpm(profile.MeanSpeed(t0, t1))}};
 }
 
 json OrdersToJson(const engine::CharacteristicFrequencies& f) {

@@ -99,10 +99,6 @@ void AddTruncationWarning(const BearingForceModel& model, const Eigen::Vector3d&
   if (auto warning = CheckContactTruncation(model, rollers)) out->warnings.push_back(*warning);
 }
 
-double MeanInnerSpeed(const SpeedProfile& profile, double duration) {
-  return profile.AngleAt(duration) / duration;
-}
-
 // Everything of a profile but its samples: rate, frequencies, defect geometry and warnings, and the
 // displacement (solved from the load when the spec gives one).
 ForceProfile StartProfile(const ForceProfileSpec& spec, const BearingForceModel& model,
@@ -110,7 +106,7 @@ ForceProfile StartProfile(const ForceProfileSpec& spec, const BearingForceModel&
   ForceProfile out;
   out.sample_rate = spec.sample_rate;
   RingSpeeds speeds = spec.speeds;
-  if (spec.speed_profile) speeds.inner = MeanInnerSpeed(*spec.speed_profile, spec.duration);
+  if (spec.speed_profile) speeds.inner = spec.speed_profile->MeanSpeed(0, spec.duration);
   out.frequencies = CalcCharacteristicFrequencies(spec.bearing.geometry, speeds);
   out.realised_frequencies = out.frequencies;
   out.cage_speed = motion.CageSpeedOver(0, spec.duration);

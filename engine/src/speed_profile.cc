@@ -90,6 +90,10 @@ double SpeedProfile::MinSpeed(double t0, double t1) const {
   return v;
 }
 
+double SpeedProfile::MeanSpeed(double t0, double t1) const {
+  return (AngleAt(t1) - AngleAt(t0)) / (t1 - t0);
+}
+
 double SpeedProfile::MaxSpeed(double t0, double t1) const {
   double v = std::max(SpeedAt(t0), SpeedAt(t1));
   for (const SpeedPoint& p : points_) {

@@ -37,6 +37,8 @@ class SpeedProfile {
   double AngleAt(double t) const;               // θ(t) = ∫₀ᵗ ω dt', in rad
   double MinSpeed(double t0, double t1) const;  // least ω on [t0, t1], in rad/s
   double MaxSpeed(double t0, double t1) const;  // largest ω on [t0, t1], in rad/s
+  // Mean ω over [t0, t1], (θ(t1) − θ(t0)) / (t1 − t0), in rad/s.
+  double MeanSpeed(double t0, double t1) const;
   const std::vector<SpeedPoint>& points() const { return points_; }
 
  private:
