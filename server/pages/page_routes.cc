@@ -77,17 +77,29 @@ struct LoadedRuns {
   std::vector<api::ComparedRun> runs;
 };
 
+api::ApiError NotComparable(const std::string& id, RunStatus status) {
+  return api::ApiError(409, "run_not_done",
+                       "run " + id.substr(0, 8) + " is " + RunStatusName(status) +
+                           "; only done runs can be compared",
+                       "runs");
+}
+
+// Every run exists and is done, from its state alone (its result not read): enough before a
+// cached picture of them. @throws api::ApiError 404/410 (MissingRun), 409.
+void CheckDoneRuns(ServerContext& ctx, const std::vector<std::string>& ids) {
+  for (const std::string& id : ids) {
+    const std::optional<RunState> state = ctx.service.State(id);
+    if (!state) throw ctx.service.MissingRun(id);
+    if (state->status != RunStatus::kDone) throw NotComparable(id, state->status);
+  }
+}
+
 LoadedRuns LoadDoneRuns(ServerContext& ctx, const std::vector<std::string>& ids) {
   LoadedRuns loaded;
   for (const std::string& id : ids) {
     std::optional<RunRecord> run = ctx.service.Get(id);
     if (!run) throw ctx.service.MissingRun(id);
-    if (run->status != RunStatus::kDone || !run->result) {
-      throw api::ApiError(409, "run_not_done",
-                          "run " + id.substr(0, 8) + " is " + RunStatusName(run->status) +
-                              "; only done runs can be compared",
-                          "runs");
-    }
+    if (run->status != RunStatus::kDone || !run->result) throw NotComparable(id, run->status);
     loaded.records.push_back(std::move(*run));
   }
   for (const RunRecord& r : loaded.records) {
@@ -141,12 +153,17 @@ void CompareRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
                         "runs");
   }
   const api::CompareOptions options = OptionsOf(req);
-  const LoadedRuns loaded = LoadDoneRuns(ctx, ids);
-  if (format == Format::kJson) return SendJson(res, 200, api::CompareSpectra(loaded.runs, options));
-  // Done runs never change: the picture of the same comparison is drawn once.
+  if (format == Format::kJson) {
+    const LoadedRuns loaded = LoadDoneRuns(ctx, ids);
+    return SendJson(res, 200, api::CompareSpectra(loaded.runs, options));
+  }
+  // Done runs never change: the picture of the same comparison is drawn once, and drawn again
+  // from their results only when it is not in the cache.
+  CheckDoneRuns(ctx, ids);
   const std::string key = "compare-png:" + CanonicalQuery(ids, options);
   std::shared_ptr<const std::string> png = ctx.responses.Get(key);
   if (!png) {
+    const LoadedRuns loaded = LoadDoneRuns(ctx, ids);
     const std::vector<uint8_t> bytes = RenderComparePng(loaded.runs, options);
     png = std::make_shared<const std::string>(bytes.begin(), bytes.end());
     ctx.responses.Put(key, png);
