@@ -137,6 +137,14 @@ std::string DefaultChannel(const std::string& route) {
   return "signal";
 }
 
+// A stored run whose result cannot be read (a 409 of the result's reader), as the source's error.
+ApiError Unreadable(const std::string& run_id, const ApiError& e) {
+  return ApiError(409, e.code(),
+                  "source: the stored run " + run_id + " cannot be read (" + e.what() +
+                      "); send its request again",
+                  "source.run_id");
+}
+
 SourceChannel ChannelOf(const StoredRun& run, const std::string& run_id,
                         const std::string& channel) {
   try {
@@ -146,10 +154,7 @@ SourceChannel ChannelOf(const StoredRun& run, const std::string& run_id,
     if (run.route == "signal") return SensorChannel(run, channel);
   } catch (const ApiError& e) {
     if (e.status() != 409) throw;
-    throw ApiError(409, e.code(),
-                   "source: the stored run " + run_id + " cannot be read (" + e.what() +
-                       "); send its request again",
-                   "source.run_id");
+    throw Unreadable(run_id, e);
   }
   throw ApiError(422, "unusable_source",
                  "source.run_id: run " + run_id + " comes from the " + run.route +
@@ -254,10 +259,7 @@ std::optional<json> ResolveSignalSource(const json& body, const RunLookup& runs)
   try {
     out["signal"] = c.values.Array();
   } catch (const ApiError& e) {
-    throw ApiError(409, e.code(),
-                   "source: the stored run " + run_id + " cannot be read (" + e.what() +
-                       "); send its request again",
-                   "source.run_id");
+    throw Unreadable(run_id, e);
   }
   out["sample_rate_hz"] = c.sample_rate_hz;
   if (!out.contains("signal_unit")) out["signal_unit"] = c.unit;
