@@ -36,6 +36,10 @@ constexpr int kMaxStoreMb = 1 << 24;  // 16 TiB
 constexpr int kMaxTimeoutS = 3600;
 constexpr int kMaxConnections = 1 << 20;
 constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
+// --test-hold-jobs: a job holds at its first progress at or above this, twice the server's
+// 5 % progress write step (run_service.cc), so that the store holds a progress in (0, 1).
+constexpr double kHoldAtProgress = 0.1;
+constexpr auto kHoldPoll = std::chrono::milliseconds(10);  // how often the held job looks
 
 int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
   static const std::regex kInt("[0-9]{1,9}");
@@ -137,6 +141,36 @@ bool TakeConnectionFlag(const std::vector<std::string>& args, std::size_t& i, Se
   return false;
 }
 
+// "strict" or "relaxed" (run_store.h Durability) from `flag` (a flag or an environment variable).
+Durability ParseDurability(const std::string& flag, const std::string& text) {
+  if (text == "strict") return Durability::kStrict;
+  if (text == "relaxed") return Durability::kRelaxed;
+  throw UsageError(flag + " wants strict or relaxed, got '" + text + "'");
+}
+
+// Test only (`--test-hold-jobs FILE`, for tests/browser/pages_test.py, which drives the real
+// binary from outside): api::Compute, but a job stops at its first progress of at least
+// kHoldAtProgress below 1 and waits there while FILE exists (or until it is cancelled). A test
+// creates FILE, sees the job's progress between 0 and 1 for as long as it looks, and removes FILE
+// to let the job finish: no race with how fast the job runs.
+JobCompute HoldJobsWhileFileExists(const std::filesystem::path& file) {
+  return [file](const std::string& route, const json& normalized,
+                const api::JobControl& control) -> json {
+    api::JobControl held = control;
+    bool holding_done = false;
+    held.progress = [&](double p) {
+      if (control.progress) control.progress(p);
+      if (holding_done || !(p >= kHoldAtProgress && p < 1)) return;
+      holding_done = true;
+      std::error_code ec;
+      while (std::filesystem::exists(file, ec) && !(control.cancelled && control.cancelled())) {
+        std::this_thread::sleep_for(kHoldPoll);
+      }
+    };
+    return api::Compute(route, normalized, held);
+  };
+}
+
 // The signal media type of a request file, by its extension (.csv, .wav, .flac).
 std::optional<api::MediaType> SignalFileType(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
@@ -227,11 +261,14 @@ usage:
                [--write-timeout SECONDS] [--keep-alive-timeout SECONDS]
                [--header-timeout SECONDS] [--body-timeout SECONDS] [--body-min-rate KIB_PER_S]
                [--max-connections N] [--max-connections-per-address N]
-               [--store sqlite|postgresql://...]
+               [--store sqlite|postgresql://...] [--durability strict|relaxed]
                [--instance NAME] [--max-runs N] [--max-store-mb MB] [--quiet]
       HTTP service. --port 0 picks a free port (printed on stdout). --store sqlite (the
       default) keeps runs in DATA_DIR/srblab.db; --store postgresql://user:pass@host/db
       shares them between replicas, each with its own --instance name (default: hostname).
+      --durability strict (the default) syncs a SQLite run to disk before its URL is answered;
+      relaxed skips that sync: faster jobs, but a power cut or OS crash may lose the runs
+      stored since the last checkpoint (docs/RELIABILITY.md "Durability").
       --max-runs / --max-store-mb evict the oldest finished, unpinned runs beyond that many
       runs or MiB (0: no limit, the default); their URLs then answer 410.
       Connections wait in an event loop until a request is whole: its head must arrive within
@@ -241,11 +278,13 @@ usage:
       limit) are held, --max-connections-per-address (64; 0: no cap, behind a front) from
       one address, else 503.
       Environment: SRBLAB_HOST, SRBLAB_PORT, SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE,
-      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
+      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_DURABILITY, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
       SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT, SRBLAB_BODY_MIN_RATE,
       SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS, SRBLAB_MAX_CONNECTIONS_PER_ADDRESS
       (flags win).
       SIGTERM/SIGINT drain and exit 0.
+      Test only: --test-hold-jobs FILE holds each job at its first progress of 10 % or more
+      while FILE exists (tests/browser/pages_test.py).
   srblab run REQUEST.json --out DIR [--route NAME]
   srblab run SIGNAL.csv|.wav|.flac --route diagnose --out DIR [--set NAME=VALUE ...]
       One computation without HTTP: writes DIR/result.json, every CSV and PNG, and prints
@@ -280,6 +319,9 @@ ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetE
   if (auto v = env("SRBLAB_TOKEN"); !v.empty()) o.token = v;
   if (auto v = env("SRBLAB_CORS"); !v.empty()) o.cors_origin = v;
   if (auto v = env("SRBLAB_STORE"); !v.empty()) o.store = v;
+  if (auto v = env("SRBLAB_DURABILITY"); !v.empty()) {
+    o.durability = ParseDurability("SRBLAB_DURABILITY", v);
+  }
   if (auto v = env("SRBLAB_INSTANCE"); !v.empty()) o.instance = v;
   if (auto v = env("SRBLAB_MAX_RUNS"); !v.empty()) {
     o.max_runs = ParseInt("SRBLAB_MAX_RUNS", v, 0, kMaxRetainedRuns);
@@ -320,6 +362,11 @@ ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetE
     } else if (TakeValue(args, i, "--store", &v)) {
       if (v.empty()) throw UsageError("--store must not be empty (sqlite or postgresql://...)");
       o.store = v;
+    } else if (TakeValue(args, i, "--durability", &v)) {
+      o.durability = ParseDurability("--durability", v);
+    } else if (TakeValue(args, i, "--test-hold-jobs", &v)) {
+      if (v.empty()) throw UsageError("--test-hold-jobs wants a file name");
+      o.job_compute = HoldJobsWhileFileExists(v);
     } else if (TakeValue(args, i, "--instance", &v)) {
       if (v.empty()) throw UsageError("--instance must not be empty");
       o.instance = v;

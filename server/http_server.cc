@@ -225,9 +225,10 @@ class HttpServer::Impl {
   explicit Impl(const ServerOptions& options)
       : options_(options),
         limits_(ResolveConnectionLimits(options)),
-        service_(TimeStoreCalls(OpenRunStore(options.store, options.data_dir,
-                                             {.instance_name = options.instance})),
-                 WorkerCount(options), options.queue, options.job_compute, Retention(options)),
+        service_(
+            TimeStoreCalls(OpenRunStore(options.store, options.data_dir,
+                                        {.instance_name = options.instance}, options.durability)),
+            WorkerCount(options), options.queue, options.job_compute, Retention(options)),
         table_(BuildRouteTable()),
         context_(options_, service_, responses_, metrics_, table_),
         http_(GateOptionsFor(options_, limits_)) {

@@ -7,9 +7,10 @@ namespace srblab::server {
 
 std::unique_ptr<RunStore> OpenRunStore(const std::string& store,
                                        const std::filesystem::path& data_dir,
-                                       const PostgresStoreOptions& postgres) {
+                                       const PostgresStoreOptions& postgres,
+                                       Durability durability) {
   const std::string_view s(store);
-  if (s.empty() || s == "sqlite") return OpenSqliteRunStore(data_dir);
+  if (s.empty() || s == "sqlite") return OpenSqliteRunStore(data_dir, durability);
   if (s.starts_with("postgresql://") || s.starts_with("postgres://")) {
     return OpenPostgresRunStore(store, postgres);
   }

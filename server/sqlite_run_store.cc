@@ -12,6 +12,15 @@
 // only when they are stored first (GetState runs on every cached GET). The statements of the
 // request path are prepared once and kept; a run's rows are written in one transaction, and the
 // write-ahead log is checkpointed on a thread of its own (sqlite_checkpointer.h).
+//
+// Durability (run_store.h Durability): the connection runs with synchronous=NORMAL, so that no
+// commit syncs by itself, and a commit that hands out or settles a run (Put, Finish, ...) is
+// followed by an explicit sync of the write-ahead log (SyncLog) before the call returns. One
+// fsync per such commit, as synchronous=FULL costs, but the progress updates of a job (one per
+// 5 %) are not synced each: bench/durability_bench.cc measured a job's commits at 1.2 ms with
+// the explicit sync and 6.7 ms with FULL, an instant run's at 0.36 ms and 0.34 ms (docs/
+// RELIABILITY.md "Durability"). The sync goes through SQLite's VFS (the log's sqlite3_file),
+// which is how tests/server/power_cut_test.cc sees it.
 #include <sqlite3.h>
 
 #include <mutex>
@@ -142,7 +151,8 @@ class Use {
 
 class SqliteRunStore final : public RunStore {
  public:
-  explicit SqliteRunStore(const std::filesystem::path& dir) {
+  SqliteRunStore(const std::filesystem::path& dir, Durability durability)
+      : durability_(durability) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) {
@@ -163,6 +173,7 @@ class SqliteRunStore final : public RunStore {
       Exec("PRAGMA journal_mode=WAL");
       Exec("PRAGMA synchronous=NORMAL");
       Migrate();
+      SyncLog();
       Exec("PRAGMA foreign_keys=ON");
       checkpointer_ = std::make_unique<sqlite::WalCheckpointer>(db_, path);
     } catch (const StoreError& e) {
@@ -211,6 +222,7 @@ class SqliteRunStore final : public RunStore {
     Use(Prepared("DELETE FROM plots WHERE run_id = ?1"))->Bind(1, run.id).Step();
     Use(Prepared("DELETE FROM evicted_runs WHERE id = ?1"))->Bind(1, run.id).Step();
     transaction.Commit();
+    SyncLog();
   }
 
   std::optional<RunRecord> Get(const std::string& id, bool with_result) override {
@@ -267,20 +279,25 @@ class SqliteRunStore final : public RunStore {
     }
     s->Bind(7, NowMs()).Bind(8, SizeOf(error) + (stored ? stored->Bytes() : 0));
     s->Step();
+    SyncLog();
   }
 
   bool Delete(const std::string& id) override {
     std::lock_guard lock(mutex_);
     Statement(db_, "DELETE FROM plots WHERE run_id = ?1").Bind(1, id).Step();
     Statement(db_, "DELETE FROM runs WHERE id = ?1").Bind(1, id).Step();
-    return sqlite3_changes(db_) > 0;
+    const bool deleted = sqlite3_changes(db_) > 0;
+    SyncLog();
+    return deleted;
   }
 
   bool SetPinned(const std::string& id, bool pinned) override {
     std::lock_guard lock(mutex_);
     Statement s(db_, "UPDATE runs SET pinned = ?2 WHERE id = ?1");
     s.Bind(1, id).Bind(2, static_cast<int64_t>(pinned)).Step();
-    return sqlite3_changes(db_) > 0;
+    const bool changed = sqlite3_changes(db_) > 0;
+    SyncLog();
+    return changed;
   }
 
   std::vector<std::string> Evict(const RetentionLimits& limits, const std::string& keep) override {
@@ -356,7 +373,9 @@ class SqliteRunStore final : public RunStore {
                 "UPDATE runs SET cancel_requested = 1 "
                 "WHERE id = ?1 AND status IN ('queued', 'running')");
     s.Bind(1, id).Step();
-    return sqlite3_changes(db_) > 0;
+    const bool flagged = sqlite3_changes(db_) > 0;
+    SyncLog();
+    return flagged;
   }
 
   std::vector<std::string> CancelRequested(const std::vector<std::string>& ids) override {
@@ -398,7 +417,9 @@ class SqliteRunStore final : public RunStore {
                 "WHERE status IN ('queued', 'running')");
     s.Bind(1, text).Bind(2, NowMs()).Bind(3, static_cast<int64_t>(text.size()));
     s.Step();
-    return sqlite3_changes(db_);
+    const int marked = sqlite3_changes(db_);
+    SyncLog();
+    return marked;
   }
 
   std::optional<std::vector<uint8_t>> GetPlot(const std::string& id,
@@ -430,6 +451,21 @@ class SqliteRunStore final : public RunStore {
   }
 
  private:
+  // Strict durability: syncs the write-ahead log, and with it every commit written so far, to
+  // disk. Through the log's sqlite3_file (SQLite's VFS), so the unix VFS also syncs the
+  // directory of a log it has just created. @throws StoreError when the sync fails.
+  void SyncLog() {
+    if (durability_ != Durability::kStrict) return;
+    sqlite3_file* log = nullptr;
+    const int found = sqlite3_file_control(db_, "main", SQLITE_FCNTL_JOURNAL_POINTER, &log);
+    if (found != SQLITE_OK || !log || !log->pMethods) return;  // no log open: nothing written
+    const int rc = log->pMethods->xSync(log, SQLITE_SYNC_NORMAL);
+    if (rc != SQLITE_OK) {
+      throw StoreError(std::string("cannot sync the run store's write-ahead log: ") +
+                       sqlite3_errstr(rc));
+    }
+  }
+
   void Exec(const char* sql) {
     char* err = nullptr;
     if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
@@ -525,6 +561,7 @@ class SqliteRunStore final : public RunStore {
     return run;
   }
 
+  const Durability durability_;
   std::mutex mutex_;
   sqlite3* db_ = nullptr;
   std::unordered_map<const char*, std::unique_ptr<Statement>> prepared_;  // see Prepared
@@ -533,8 +570,9 @@ class SqliteRunStore final : public RunStore {
 
 }  // namespace
 
-std::unique_ptr<RunStore> OpenSqliteRunStore(const std::filesystem::path& dir) {
-  return std::make_unique<SqliteRunStore>(dir);
+std::unique_ptr<RunStore> OpenSqliteRunStore(const std::filesystem::path& dir,
+                                             Durability durability) {
+  return std::make_unique<SqliteRunStore>(dir, durability);
 }
 
 }  // namespace srblab::server

@@ -27,6 +27,9 @@ struct ServerOptions {
   std::filesystem::path data_dir = "data";
   // Run store: "" or "sqlite" (data_dir/srblab.db), or "postgresql://..." shared by replicas.
   std::string store;
+  // When a SQLite commit is on disk (run_store.h Durability): strict, the default, syncs a run
+  // before the response that names its URL; relaxed may lose recent runs on a power cut.
+  Durability durability = Durability::kStrict;
   std::string instance;    // this replica's stable name on PostgreSQL; "": the hostname
   int workers = 0;         // job workers; 0: one per core
   std::size_t queue = 64;  // jobs that may wait for a worker before 503

@@ -131,10 +131,22 @@ class RunStore {
                        const std::vector<uint8_t>& png) = 0;
 };
 
+// When the SQLite store's commits reach the disk (docs/RELIABILITY.md "Durability",
+// `--durability`). kStrict (the default): Put, Finish, Delete, SetPinned, RequestCancel and
+// MarkUnfinishedFailed return once their commit is synced to the write-ahead log on disk, so a run
+// whose URL was answered survives a power cut or an OS crash; progress updates, cached plots and
+// evictions are not synced on their own (the next synced commit, or a checkpoint, carries them).
+// kRelaxed: no sync at commit (SQLite's WAL with synchronous=NORMAL): a process crash loses
+// nothing, but a power cut or OS crash may roll back the commits since the last checkpoint, runs
+// whose URLs were already answered included. PostgreSQL's durability is the server's
+// synchronous_commit (on by default: durable at commit); this setting does not change it.
+enum class Durability { kStrict, kRelaxed };
+
 // Opens (creating it and `dir` if missing) the SQLite store dir/srblab.db in WAL mode and
 // checks its schema version. @throws StoreError naming the path when it is not usable
 // (unwritable directory, not a database, a newer schema).
-std::unique_ptr<RunStore> OpenSqliteRunStore(const std::filesystem::path& dir);
+std::unique_ptr<RunStore> OpenSqliteRunStore(const std::filesystem::path& dir,
+                                             Durability durability = Durability::kStrict);
 
 // How a PostgreSQL store names itself to the other replicas and keeps its lease.
 struct PostgresStoreOptions {
@@ -156,9 +168,11 @@ std::unique_ptr<RunStore> OpenPostgresRunStore(const std::string& conninfo,
 
 // The store `--store` names: "" or "sqlite" is SQLite in data_dir, "postgresql://..." or
 // "postgres://..." is PostgreSQL. @throws StoreError for anything else or an unusable store.
+// `durability` is the SQLite store's (see Durability).
 std::unique_ptr<RunStore> OpenRunStore(const std::string& store,
                                        const std::filesystem::path& data_dir,
-                                       const PostgresStoreOptions& postgres = {});
+                                       const PostgresStoreOptions& postgres = {},
+                                       Durability durability = Durability::kStrict);
 
 // Milliseconds since the Unix epoch, and the same as an ISO-8601 UTC string.
 int64_t NowMs();
