@@ -76,17 +76,17 @@ TEST(Datasets, APartMadeOnThreadsIsTheSameBytesAsMadeSerially) {
   std::mutex workers_mutex;
   JobControl control;
   control.parallel = [&](std::size_t n, const std::function<void(std::size_t)>& body) {
-    std::atomic<std::size_t> next = 0;
     std::vector<std::thread> threads;
+    // Thread t takes indices t, t + kThreads, ...: every thread takes some, whatever the
+    // scheduling (taking them first come, first served, one thread could take them all).
     for (int t = 0; t < kThreads; ++t) {
-      threads.emplace_back([&] {
-        for (std::size_t i = next++; i < n; i = next++) {
+      threads.emplace_back([&, t] {
+        for (std::size_t i = static_cast<std::size_t>(t); i < n; i += kThreads) {
           {
             std::lock_guard lock(workers_mutex);
             workers.insert(std::this_thread::get_id());
           }
           body(i);
-          std::this_thread::sleep_for(std::chrono::milliseconds(1));  // let each thread take some
         }
       });
     }

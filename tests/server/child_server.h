@@ -68,7 +68,7 @@ class ChildServer {
   ChildServer& operator=(const ChildServer&) = delete;
 
   // The port from the "listening on" line, or 0 if none came within `timeout` (startup error).
-  int WaitForPort(std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
+  int WaitForPort(std::chrono::milliseconds timeout = std::chrono::seconds(120)) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     static const std::regex kListening("listening on http://([0-9.]+):([0-9]+)");
     while (stdout_fd_ >= 0) {

@@ -37,7 +37,7 @@ constexpr auto kBodyTimeout = 1s;
 constexpr auto kReadTimeout = 20s;
 constexpr auto kKeepAlive = 30s;
 // A bounded wait far above every deadline here, so that a loaded sanitizer build does not flake.
-constexpr auto kWithin = 10s;
+constexpr auto kWithin = 60s;
 constexpr auto kSweepSlack = 500ms;  // the gate checks deadlines every 50 ms
 
 const std::string kHealthz = "GET /healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";

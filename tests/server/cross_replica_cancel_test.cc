@@ -20,8 +20,8 @@ using namespace std::chrono_literals;
 using nlohmann::json;
 
 // Long enough that a job only ends by being cancelled.
-constexpr auto kJobRunsAtMost = 60s;
-constexpr auto kWaitAtMost = 20s;
+constexpr auto kJobRunsAtMost = 240s;
+constexpr auto kWaitAtMost = 120s;
 
 const api::RouteInfo& FirstJobRoute() {
   for (const auto& r : api::ComputeRoutes()) {

@@ -325,7 +325,7 @@ TEST_F(HttpServerTest, MetricsCountRequestsByRouteAndStatus) {
   PostJson("/v1/frequencies", "{}");
   client().Get("/nope");
   // A request is counted by the logger after its response is written, possibly just after the
-  // client has read it (and the two loggers may finish in either order): poll briefly for both.
+  // client has read it (and the two loggers may finish in either order): wait for both.
   const std::string counted_200 =
       R"(srblab_http_requests_total{route="/v1/frequencies",method="POST",status="200"} 1)";
   auto both_counted = [&](const httplib::Result& res) {
@@ -333,10 +333,11 @@ TEST_F(HttpServerTest, MetricsCountRequestsByRouteAndStatus) {
            res->body.find(counted_200) != std::string::npos;
   };
   httplib::Result r = client().Get("/metrics");
-  for (int i = 0; i < 200 && r && !both_counted(r); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  testing::WaitUntil([&] {
+    if (both_counted(r)) return true;
     r = client().Get("/metrics");
-  }
+    return false;
+  });
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200);
   EXPECT_NE(r->body.find(counted_200), std::string::npos) << r->body;
@@ -374,14 +375,13 @@ TEST_F(HttpServerTest, JobRunsToCompletionWithProgress) {
     }
     json run;
     double last_progress = 0;
-    for (int i = 0; i < 3000; ++i) {
+    testing::WaitUntil([&] {  // the job's end, however long the machine takes
       run = Json(client().Get(("/v1/runs/" + id).c_str()));
       const double p = run["progress"];
       EXPECT_GE(p, last_progress) << "progress never goes back";
       last_progress = p;
-      if (run["status"] != "queued" && run["status"] != "running") break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+      return run["status"] != "queued" && run["status"] != "running";
+    });
     if (run["status"] == "failed" && run["error"]["code"] == "not_implemented") {
       std::printf("[ note ] %s: not implemented yet in api/\n", route.name.c_str());
       continue;

@@ -12,6 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "wait_until.h"
+
 namespace srblab::server {
 namespace {
 
@@ -36,15 +38,14 @@ class Gate {
   std::shared_future<void> future_ = released_.get_future().share();
 };
 
-void WaitUntil(const std::function<bool()>& condition) {
-  for (int i = 0; i < 2000 && !condition(); ++i) std::this_thread::sleep_for(1ms);
-}
+using testing::kEventWaitBound;
+using testing::WaitUntil;
 
 TEST(JobPool, RunsEveryTaskSubmitted) {
   JobPool pool(2, 16);
   std::atomic<int> ran{0};
   for (int i = 0; i < 10; ++i) ASSERT_TRUE(pool.TrySubmit({[&ran] { ++ran; }, {}}));
-  ASSERT_TRUE(pool.WaitIdle(5s));
+  ASSERT_TRUE(pool.WaitIdle(kEventWaitBound));
   EXPECT_EQ(ran, 10);
 }
 
@@ -53,13 +54,12 @@ TEST(JobPool, RefusesWhenQueueIsFull) {
   Gate gate;
   std::atomic<int> ran{0};
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran)));  // runs (blocked)
-  WaitUntil([&] { return pool.running() == 1; });
-  ASSERT_EQ(pool.running(), 1u);
+  ASSERT_TRUE(WaitUntil([&] { return pool.running() == 1; }));
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran)));  // waits
   EXPECT_EQ(pool.queued(), 1u);
   EXPECT_FALSE(pool.TrySubmit(gate.Task(&ran)));  // queue full
   gate.Release();
-  ASSERT_TRUE(pool.WaitIdle(5s));
+  ASSERT_TRUE(pool.WaitIdle(kEventWaitBound));
   EXPECT_EQ(ran, 2);
   EXPECT_TRUE(pool.TrySubmit({[] {}, {}}));  // room again
 }
@@ -69,11 +69,13 @@ TEST(JobPool, ShutdownDiscardsWaitingTasksAndFinishesRunningOnes) {
   Gate gate;
   std::atomic<int> ran{0}, discarded{0};
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran, &discarded)));
-  WaitUntil([&] { return pool.running() == 1; });
+  ASSERT_TRUE(WaitUntil([&] { return pool.running() == 1; }));
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran, &discarded)));
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran, &discarded)));
+  // The running task is released once Shutdown has discarded the two waiting ones, so that no
+  // worker could take one of them first, however the threads are scheduled.
   std::thread releaser([&] {
-    std::this_thread::sleep_for(50ms);
+    WaitUntil([&] { return discarded == 2; });
     gate.Release();
   });
   pool.Shutdown();
@@ -98,12 +100,13 @@ TEST(JobPool, WorkersRunInParallel) {
     int p = peak.load();
     while (now > p && !peak.compare_exchange_weak(p, now)) {
     }
-    std::this_thread::sleep_for(50ms);
+    // Stays inside until both are (bounded: one worker alone would end with peak 1).
+    WaitUntil([&] { return peak == 2; });
     --inside;
   };
   ASSERT_TRUE(pool.TrySubmit({task, {}}));
   ASSERT_TRUE(pool.TrySubmit({task, {}}));  // the second idle worker takes it: no queue needed
-  ASSERT_TRUE(pool.WaitIdle(5s));
+  ASSERT_TRUE(pool.WaitIdle(kEventWaitBound));
   EXPECT_EQ(peak, 2);
 }
 
@@ -124,7 +127,7 @@ TEST(JobPoolParallelFor, RunsEveryIndexOnceAndAnIdleWorkerJoinsTheCaller) {
     // The first two indices wait (bounded) for each other: only two threads get both through
     // at once, which shows the helper took part.
     if (i < 2 && ++entered == 2) both_running.set_value();
-    if (i < 2) both.wait_for(5s);
+    if (i < 2) both.wait_for(kEventWaitBound);
   });
   for (const auto& r : runs) EXPECT_EQ(r, 1);
   EXPECT_EQ(threads.size(), 2u) << "the caller and one idle worker";
@@ -135,14 +138,13 @@ TEST(JobPoolParallelFor, WithEveryWorkerBusyTheCallerRunsAllItselfWithoutTakingQ
   Gate gate;
   std::atomic<int> ran = 0;
   ASSERT_TRUE(pool.TrySubmit(gate.Task(&ran)));
-  for (int i = 0; i < 500 && pool.running() == 0; ++i) std::this_thread::sleep_for(10ms);
-  ASSERT_EQ(pool.running(), 1u);
+  ASSERT_TRUE(WaitUntil([&] { return pool.running() == 1; }));
   std::set<std::thread::id> threads;
   pool.ParallelFor(5, [&](std::size_t) { threads.insert(std::this_thread::get_id()); });
   EXPECT_EQ(threads, std::set<std::thread::id>{std::this_thread::get_id()});
   EXPECT_EQ(pool.queued(), 0u);
   gate.Release();
-  EXPECT_TRUE(pool.WaitIdle(5s));
+  EXPECT_TRUE(pool.WaitIdle(kEventWaitBound));
 }
 
 TEST(JobPoolParallelFor, RethrowsWhatABodyThrewAfterEveryIndexRan) {

@@ -65,10 +65,11 @@ class JobsTest : public testing::ServerFixture {
   }
   json WaitForStatus(const std::string& id, const std::string& status) {
     json run;
-    for (int i = 0; i < 5000; ++i) {
-      run = Json(client().Get(("/v1/runs/" + id).c_str()));
-      if (run["status"] == status) return run;
-      std::this_thread::sleep_for(1ms);
+    if (testing::WaitUntil([&] {
+          run = Json(client().Get(("/v1/runs/" + id).c_str()));
+          return run["status"] == status;
+        })) {
+      return run;
     }
     ADD_FAILURE() << "run " << id << " never became " << status << ": " << run.dump();
     return run;
@@ -91,10 +92,10 @@ TEST_F(JobsTest, ProgressGoesFromZeroToOne) {
   constexpr double kHeldProgress =
       static_cast<double>(ControlledJob::kSteps - 1) / ControlledJob::kSteps;
   json run = WaitForStatus(id, "running");
-  for (int i = 0; i < 2000 && run["progress"].get<double>() < kHeldProgress - 1e-12; ++i) {
-    std::this_thread::sleep_for(1ms);
+  testing::WaitUntil([&] {
     run = Json(client().Get(("/v1/runs/" + id).c_str()));
-  }
+    return run["progress"].get<double>() >= kHeldProgress - 1e-12;
+  });
   EXPECT_NEAR(run["progress"].get<double>(), kHeldProgress, 1e-12);
   // The same request while it runs is the same job.
   auto again = PostJson(route.path, route.example_request.dump());
@@ -191,9 +192,7 @@ TEST_F(RunServiceTest, QueuedJobsAreCancelledAtOnceAndTheQueueIsBounded) {
   EXPECT_EQ(service->Cancel(Id(2)), RunService::CancelOutcome::kCancelled);
   EXPECT_EQ(service->Get(Id(2))->status, RunStatus::kCancelled);
   job_.release = true;
-  for (int i = 0; i < 5000 && service->Get(Id(1))->status != RunStatus::kDone; ++i) {
-    std::this_thread::sleep_for(1ms);
-  }
+  testing::WaitUntil([&] { return service->Get(Id(1))->status == RunStatus::kDone; });
   EXPECT_EQ(service->Get(Id(1))->status, RunStatus::kDone);
   EXPECT_EQ(job_.started, 1) << "the cancelled job never ran";
   EXPECT_EQ(service->Cancel(Id(1)), RunService::CancelOutcome::kFinished);
@@ -205,12 +204,14 @@ TEST_F(RunServiceTest, ShutdownFailsQueuedJobsAndLetsRunningOnesFinishInTheGrace
   const auto& route = JobRoute();
   service->SubmitJob(route, {{"n", 1}}, Id(1));
   service->SubmitJob(route, {{"n", 2}}, Id(2));
-  for (int i = 0; i < 5000 && job_.started == 0; ++i) std::this_thread::sleep_for(1ms);
-  std::thread releaser([this] {
-    std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(testing::WaitUntil([&] { return job_.started == 1; }));
+  // The running job is released once Shutdown has failed the queued one, so that the worker
+  // cannot take it first, however the threads are scheduled; the grace is not a timing.
+  std::thread releaser([&] {
+    testing::WaitUntil([&] { return service->store().Get(Id(2))->status == RunStatus::kFailed; });
     job_.release = true;
   });
-  service->Shutdown(5s);
+  service->Shutdown(testing::kEventWaitBound);
   releaser.join();
   EXPECT_EQ(service->store().Get(Id(1))->status, RunStatus::kDone);
   auto queued = service->store().Get(Id(2));
@@ -233,9 +234,7 @@ TEST_F(RunServiceTest, ProgressIsStoredAtLeastEveryFivePercent) {
   };
   service = std::make_unique<RunService>(OpenSqliteRunStore(dir_.path()), 1, 1, compute);
   service->SubmitJob(JobRoute(), json::object(), Id(1));
-  for (int i = 0; i < 5000 && service->Get(Id(1))->status != RunStatus::kDone; ++i) {
-    std::this_thread::sleep_for(1ms);
-  }
+  testing::WaitUntil([&] { return service->Get(Id(1))->status == RunStatus::kDone; });
   service->Shutdown(1s);
   ASSERT_GE(seen.size(), 20u) << ::testing::PrintToString(seen);
   for (std::size_t i = 1; i < seen.size(); ++i) {

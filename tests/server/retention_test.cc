@@ -31,8 +31,8 @@ class RetentionTest : public testing::ServerFixture {
   std::string StoreRun(double y_N) {
     auto r = PostJson("/v1/equilibrium", json{{"load_N", {{"x", 0}, {"y", y_N}, {"z", 0}}}}.dump());
     EXPECT_TRUE(r && r->status == 200) << (r ? r->body : httplib::to_string(r.error()));
-    // Creation times order eviction: keep them apart on a coarse clock.
-    std::this_thread::sleep_for(2ms);
+    // Eviction goes by creation time, then by insertion order (the store's tie-break), so runs
+    // stored within one millisecond are still evicted oldest first: no pause between them.
     return r ? Json(r)["run_id"].get<std::string>() : "";
   }
 
@@ -44,6 +44,15 @@ class RetentionTest : public testing::ServerFixture {
   }
 
   int64_t Total() { return Json(client().Get("/v1/runs"))["total"]; }
+
+  // The runs this server's retention evicted (srblab_runs_evicted_total in /metrics).
+  int64_t Evicted() {
+    auto r = client().Get("/metrics");
+    if (!r) return -1;
+    const std::string name = "\nsrblab_runs_evicted_total ";
+    const auto at = r->body.find(name);
+    return at == std::string::npos ? -1 : std::stoll(r->body.substr(at + name.size()));
+  }
 };
 
 TEST_F(RetentionTest, TheOldestRunIsEvictedAndItsUrlsAnswer410) {
@@ -160,11 +169,12 @@ TEST_F(RetentionWithJobsTest, AQueuedOrRunningJobIsNeverEvicted) {
   EXPECT_EQ(Status("GET", "/v1/runs/" + job), 200);
   EXPECT_EQ(Status("GET", "/v1/runs/" + instant), 200) << "the run just stored is kept";
 
+  ASSERT_EQ(Evicted(), 0);
   release_ = true;  // the job finishes: now the instant run is the oldest finished one
-  for (int i = 0; i < 5000 && Json(client().Get(("/v1/runs/" + job).c_str()))["status"] != "done";
-       ++i) {
-    std::this_thread::sleep_for(1ms);
-  }
+  // The worker stores the job done, then applies retention: wait for that eviction itself (a
+  // reader may see the job done before it).
+  ASSERT_TRUE(testing::WaitUntil([&] { return Evicted() >= 1; }));
+  EXPECT_EQ(Evicted(), 1);
   EXPECT_EQ(Json(client().Get(("/v1/runs/" + job).c_str()))["status"], "done");
   EXPECT_EQ(Status("GET", "/v1/runs/" + instant), 410);
   EXPECT_EQ(Total(), 1);
@@ -186,7 +196,6 @@ TEST_F(StoreSizeTest, StoredBytesStayWithinTheLimitExceptForTheNewestRun) {
     auto r = PostJson("/v1/force-profile", json{{"speed_rpm", 600 + 50 * i}}.dump());
     ASSERT_TRUE(r && r->status == 200) << (r ? r->body : "");
     ids.push_back(Json(r)["run_id"]);
-    std::this_thread::sleep_for(2ms);
     // A second connection to the same SQLite file (WAL) reads what the server stored.
     auto store = OpenSqliteRunStore(data_dir());
     const int64_t bytes = store->StoredBytes();

@@ -17,6 +17,7 @@
 
 #include "run_store_fixture.h"
 #include "srblab/server/run_store.h"
+#include "wait_until.h"
 
 namespace srblab::server {
 namespace {
@@ -231,13 +232,15 @@ class PostgresRunStore : public RunStoreContract {
  protected:
   // Makes `run_id`'s owner look alive with a fresh heartbeat under `name`, as if its process
   // had been killed a moment ago (a clean exit gives the lease back instead).
-  void ResurrectOwner(const std::string& run_id, const std::string& name) {
+  // The run's owner as a registered instance whose last heartbeat was `age_ms` ago.
+  void ResurrectOwner(const std::string& run_id, const std::string& name, int64_t age_ms = 0) {
     sql_->Exec(
         "INSERT INTO instances (id, name, started_ms, heartbeat_ms) SELECT owner_instance, '" +
-        name +
-        "', 0, (extract(epoch from clock_timestamp()) * 1000)::bigint FROM runs "
-        "WHERE id = '" +
-        run_id + "'");
+        name + "', 0, (extract(epoch from clock_timestamp()) * 1000)::bigint - " +
+        std::to_string(age_ms) + " FROM runs WHERE id = '" + run_id + "'");
+  }
+  int64_t HeartbeatMs(const std::string& name) {
+    return std::stoll(sql_->Exec("SELECT heartbeat_ms FROM instances WHERE name = '" + name + "'"));
   }
   std::string Status(RunStore& store, const std::string& id) {
     return RunStatusName(store.Get(id, false)->status);
@@ -276,22 +279,24 @@ TEST_P(PostgresRunStore, AnExpiredLeaseIsReapedByAnotherReplicasHeartbeat) {
     dead->Put(MakeRun("abcd0010", RunStatus::kRunning));
     dead->Put(MakeRun("abcd0011", RunStatus::kDone));
   }
-  ResurrectOwner("abcd0010", "replica-dead");
-  constexpr auto kLease = std::chrono::milliseconds(1500);
+  constexpr auto kLease = std::chrono::milliseconds(3000);
+  // Its last heartbeat long past the lease: expired at once, however slow the machine (a fresh
+  // lease left alone is ARestartLeavesLiveReplicasJobsAloneAndFailsItsPredecessors).
+  ResurrectOwner("abcd0010", "replica-dead", 10 * kLease.count());
   auto live = Open({.instance_name = "replica-live",
                     .heartbeat = std::chrono::milliseconds(100),
                     .lease = kLease});
   live->Put(MakeRun("abcd0012", RunStatus::kRunning));
-  EXPECT_EQ(live->MarkUnfinishedFailed("interrupted by server restart"), 0);  // still fresh
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (Status(*live, "abcd0010") != "failed" && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  // Reaped by the live replica's heartbeat: wait for that event.
+  ASSERT_TRUE(testing::WaitUntil([&] { return Status(*live, "abcd0010") == "failed"; }));
   auto run = live->Get("abcd0010", false);
   ASSERT_EQ(run->status, RunStatus::kFailed);
   EXPECT_NE(run->error->at("message").get<std::string>().find("lease"), std::string::npos);
   EXPECT_EQ(Status(*live, "abcd0011"), "done");
-  std::this_thread::sleep_for(2 * kLease);  // its own lease keeps being renewed
+  // Its own lease keeps being renewed: after heartbeats spanning two leases, its run still runs.
+  const int64_t first = HeartbeatMs("replica-live");
+  ASSERT_TRUE(
+      testing::WaitUntil([&] { return HeartbeatMs("replica-live") - first > 2 * kLease.count(); }));
   EXPECT_EQ(Status(*live, "abcd0012"), "running");
 }
 

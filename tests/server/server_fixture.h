@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "srblab/server/http_server.h"
+#include "wait_until.h"
 
 namespace srblab::server::testing {
 

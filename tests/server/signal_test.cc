@@ -59,10 +59,10 @@ TEST_F(SignalServerTest, ADatasetsJobsArchiveIsTheSingleProcessOne) {
   ASSERT_EQ(posted->status, 202) << posted->body.substr(0, 300);
   const std::string id = Json(posted)["id"];
   json run = json::object();
-  for (int i = 0; i < 3000 && run.value("status", "") != "done"; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  testing::WaitUntil([&] {  // the job's end, however long the machine takes
     run = Json(client().Get("/v1/runs/" + id));
-  }
+    return run.value("status", "") != "queued" && run.value("status", "") != "running";
+  });
   ASSERT_EQ(run["status"], "done") << run.dump().substr(0, 300);
   EXPECT_EQ(run["progress"], 1);
   EXPECT_EQ(run["archive"], "/v1/runs/" + id + "/archive.tar");

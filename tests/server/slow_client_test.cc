@@ -21,10 +21,10 @@ using namespace std::chrono_literals;
 using testing::RawConnection;
 using testing::RawStatus;
 
-constexpr auto kReadTimeout = 500ms;
+constexpr auto kReadTimeout = 3s;       // far above a normal request's latency on a loaded machine
 constexpr auto kKeepAliveTimeout = 1s;  // httplib takes whole seconds
 // Bounded waits, far above the timeout so a loaded sanitizer build does not flake.
-constexpr auto kCloseWithin = 10s;
+constexpr auto kCloseWithin = 60s;
 
 class SlowClientTest : public testing::ServerFixture {
  protected:
