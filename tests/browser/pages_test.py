@@ -15,7 +15,8 @@ Scenarios (all by default; each prints its time):
   compare        pick both runs in the run list, compare them: the overlaid PNG loads, the
                  difference table has a BPFO row
   job            a transient job: its page shows live progress, then the finished run and
-                 its plots
+                 its plots (the job is held at its first progress of 10 % or more by the
+                 binary's test-only --test-hold-jobs FILE until the page has shown it)
   token          a server with a token: the token page, the token entered once, a form
                  submitted, the run page's plots loaded with the token (data: URLs)
 """
@@ -40,8 +41,11 @@ BPFO_HZ = 115.9542630543928  # 22216-EK at 750 rpm (docs/MODEL.md §3; /v1/frequ
 class Server:
     def __init__(self, binary, *args):
         self.dir = tempfile.TemporaryDirectory(prefix="srblab-browser-")
+        # While this file exists, a job waits at its first progress of 10 % or more (test only).
+        self.hold_file = os.path.join(self.dir.name, "hold-jobs")
         self.process = subprocess.Popen(
-            [binary, "serve", "--port", "0", "--quiet", "--data-dir", self.dir.name, *args],
+            [binary, "serve", "--port", "0", "--quiet", "--data-dir", self.dir.name,
+             "--test-hold-jobs", self.hold_file, *args],
             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.process.stdout.readline()
         found = re.search(r"listening on (http://127\.0\.0\.1:\d+)", line)
@@ -207,17 +211,22 @@ def scenario_compare(server, browser, state):
 
 
 def scenario_job(server, browser, state):
-    """A transient job: its page shows live progress while it runs, then the finished run."""
+    """A transient job: its page shows live progress while it runs, then the finished run.
+
+    The job is held at a progress between 0 and 1 (--test-hold-jobs) until the page has shown
+    it, however fast or slow the machine: the page cannot miss it."""
+    open(server.hold_file, "w").close()
     browser.open(server.url + "/#form-transient")
     form = "#form-transient form"
-    set_value(browser, field(form, "duration_s"), "8")
+    set_value(browser, field(form, "duration_s"), "2")
     click(browser, form + " .root > [data-key=defects] > button.add")
     click(browser, form + " button[type=submit]")
     browser.wait_ready(server.url + "/v1/runs/")
     seen = browser.wait_for(
         "(() => { const p = document.querySelector('.run-status progress'); "
-        "return p && p.value > 0 && p.value < 1 && p.value; })()", "progress below 1", 30)
+        "return p && p.value > 0 && p.value < 1 && p.value; })()", "progress below 1")
     check(0 < seen < 1, f"live progress: {seen}")
+    os.remove(server.hold_file)  # the job goes on
     browser.wait_for("document.querySelector('.run-status').dataset.status === 'done' && "
                      "document.body.dataset.ready === '1'", "the finished job's page", 60)
     plots_loaded(browser)
@@ -278,6 +287,8 @@ def main():
                 print(f"FAIL {name} ({time.monotonic() - start:.1f} s): {e!r}; at "
                       f"{browser.location()}; screenshot {shot}", flush=True)
     finally:
+        if os.path.exists(server.hold_file):
+            os.remove(server.hold_file)  # a failed job scenario must not hold the drain
         browser.close()
         server.stop()
     return 1 if failed else 0

@@ -23,7 +23,7 @@ import tempfile
 import urllib.request
 
 SHARDS = 3
-START_TIMEOUT_S = 30
+START_TIMEOUT_S = 120  # a bound on waiting for a start or a reply, not a timing
 RUN_TIMEOUT_S = 120
 # 100 short records: 4 parts of 32 signals and the manifest's part, spread over 3 shards.
 SPEC = {"draw": "random", "count": 100, "seed": 17, "duration_s": 0.1, "sample_rate_hz": 10000,

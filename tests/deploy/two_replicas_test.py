@@ -28,15 +28,18 @@ import urllib.error
 import urllib.request
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-START_TIMEOUT_S = 30
+# Bounds on waits for events (a start, a job's end, a cancel), not timings: far beyond a loaded
+# machine. A job is seen running, and restarted around, while replica A holds it at its first
+# progress of 10 % or more (its test-only --test-hold-jobs FILE, while FILE exists).
+START_TIMEOUT_S = 120
 JOB_TIMEOUT_S = 240
-# A rotor transient long enough to be seen running from the other replica.
+# A rotor transient, seen running from the other replica while A holds it.
 TRANSIENT = {"speed_rpm": 750, "duration_s": 3.0, "run_in_s": 0.1, "sample_rate_hz": 20000,
              "defects": [{"race": "inner", "position_deg": 280, "semi_axis_a_mm": 30,
                           "semi_axis_b_mm": 15, "depth_mm": 0.1, "rows": [1]}]}
-# Far longer to compute than the test waits: it can only end by being cancelled.
+# Held by A until cancelled: it can only end by being cancelled.
 LONG_TRANSIENT = dict(TRANSIENT, duration_s=30.0)
-CANCEL_TIMEOUT_S = 30
+CANCEL_TIMEOUT_S = 120
 
 
 class Replica:
@@ -90,8 +93,10 @@ def check(cond, what):
     print("ok:", what)
 
 
-def check_cancel_across_replicas(a, b):
-    """A job running on A, cancelled with DELETE on B, which does not run it."""
+def check_cancel_across_replicas(a, b, hold):
+    """A job running on A (held there while `hold` exists), cancelled with DELETE on B, which
+    does not run it."""
+    open(hold, "w").close()
     status, job = a.json("POST", "/v1/transient", LONG_TRANSIENT)
     check(status == 202, f"A queues a long transient job ({status})")
     job_id = job["id"]
@@ -122,6 +127,7 @@ def check_cancel_across_replicas(a, b):
           f"(progress {seen['progress']:.2f})")
     status, on_a = a.json("GET", f"/v1/runs/{job_id}")
     check(on_a["status"] == "cancelled", "A reports it cancelled too")
+    os.remove(hold)
 
 
 def main():
@@ -133,7 +139,9 @@ def main():
     replicas = []
     with tempfile.TemporaryDirectory(prefix="srblab-replicas-") as tmp:
         try:
-            a = Replica(binary, store, "replica-a", os.path.join(tmp, "a"))
+            hold = os.path.join(tmp, "hold-jobs")  # while it exists, A holds its jobs
+            a = Replica(binary, store, "replica-a", os.path.join(tmp, "a"),
+                        ["--test-hold-jobs", hold])
             replicas.append(a)
             b = Replica(binary, store, "replica-b", os.path.join(tmp, "b"))
             replicas.append(b)
@@ -169,7 +177,8 @@ def main():
             check(status == 200 and run_id in [r["id"] for r in listing["runs"]],
                   "B lists A's run")
 
-            # A job submitted on A, watched from B.
+            # A job submitted on A, watched from B (held by A until B has seen it and restarted).
+            open(hold, "w").close()
             status, job = a.json("POST", "/v1/transient", TRANSIENT)
             check(status == 202, f"A queues a transient job ({status})")
             job_id = job["id"]
@@ -196,6 +205,7 @@ def main():
             status, after = b.json("GET", f"/v1/runs/{job_id}")
             check(after["status"] == "running",
                   f"after B's restart the job is still {after['status']}")
+            os.remove(hold)  # A's job goes on
             last = after["progress"]
             while time.monotonic() < deadline:
                 status, after = b.json("GET", f"/v1/runs/{job_id}")
@@ -212,7 +222,7 @@ def main():
             check(status == 200 and png.startswith(PNG_SIGNATURE),
                   f"B serves the job's plot {main_plot} ({len(png)} bytes)")
 
-            check_cancel_across_replicas(a, b)
+            check_cancel_across_replicas(a, b, hold)
 
             # Retention on the shared store: B restarted with --max-runs 1 evicts the two oldest
             # runs (the cancelled job is the newest); A answers 410 for what it served before.

@@ -55,7 +55,7 @@ free_port() {
 started=0
 for _ in 1 2 3; do
   port=$(free_port)
-  if "${as_pg[@]}" "$PG_BIN/pg_ctl" -D "$tmp/data" -l "$tmp/server.log" -w -t 30 \
+  if "${as_pg[@]}" "$PG_BIN/pg_ctl" -D "$tmp/data" -l "$tmp/server.log" -w -t 120 \
        -o "-c listen_addresses=127.0.0.1 -p $port -k $tmp -c fsync=off \
            -c synchronous_commit=off -c full_page_writes=off -c max_connections=200" \
        start >/dev/null 2>&1; then

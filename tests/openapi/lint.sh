@@ -56,7 +56,7 @@ fetch_spec() {
   local pid=$!
   pids+=("$pid")
   local port=""
-  for _ in $(seq 1 200); do
+  for _ in $(seq 1 2400); do  # until it listens or exits (2 min: a bound, not a timing)
     port=$(grep -o 'listening on http://127.0.0.1:[0-9]*' "$work/$name.out" | grep -o '[0-9]*$' || true)
     [[ -n "$port" ]] && break
     kill -0 "$pid" 2>/dev/null || break

@@ -29,8 +29,9 @@ using testing::RawConnection;
 using testing::RawStatus;
 using testing::TempDir;
 
-// Generous for a sanitizer build on a loaded 2-core machine; every loop below stops by then.
-constexpr auto kDeadline = 60s;
+// A bound on each wait for an event below (a port, an exit, a response), not a timing: far
+// beyond a sanitizer build on a loaded 2-core machine.
+constexpr auto kDeadline = 120s;
 
 json Parse(const httplib::Result& r) {
   EXPECT_TRUE(r) << "no response: " << httplib::to_string(r.error());
@@ -54,7 +55,13 @@ class FaultTest : public ::testing::Test {
 TEST_F(FaultTest, SigkillMidJobThenRestartKeepsFinishedRunsAndFailsTheJob) {
   std::string plot, csv, done_id, job_id;
   {
-    ChildServer srv(ChildServer::ServeArgs(data(), {"--workers", "1"}), log());
+    // The job holds at its first progress of 10 % or more while `hold` exists (the binary's
+    // test-only --test-hold-jobs): it is killed there, however fast it would have run.
+    const std::filesystem::path hold = dir_.path() / "hold-jobs";
+    std::ofstream(hold).put('\n');
+    ChildServer srv(
+        ChildServer::ServeArgs(data(), {"--workers", "1", "--test-hold-jobs", hold.string()}),
+        log());
     const int port = srv.WaitForPort();
     ASSERT_GT(port, 0) << srv.Stderr();
     auto c = ClientFor(port);
@@ -68,19 +75,17 @@ TEST_F(FaultTest, SigkillMidJobThenRestartKeepsFinishedRunsAndFailsTheJob) {
     ASSERT_TRUE(table && table->status == 200);
     csv = table->body;
 
-    // A transient of 20 s simulated takes seconds: kill it at 10 % or more (progress is stored
-    // at least every 5 %, so some of it is on disk).
+    // A transient held at 10 % or more: kill it there (progress is stored at least every 5 %,
+    // so some of it is on disk).
     auto submitted = c->Post("/v1/transient", R"({"duration_s": 20})", "application/json");
     ASSERT_TRUE(submitted);
     ASSERT_EQ(submitted->status, 202) << submitted->body.substr(0, 300);
     job_id = Parse(submitted)["id"];
     json run;
-    const auto deadline = std::chrono::steady_clock::now() + kDeadline;
-    while (std::chrono::steady_clock::now() < deadline) {
+    testing::WaitUntil([&] {
       run = Parse(c->Get(("/v1/runs/" + job_id).c_str()));
-      if (run["status"] == "running" && run["progress"].get<double>() >= 0.1) break;
-      std::this_thread::sleep_for(20ms);
-    }
+      return run["status"] == "running" && run["progress"].get<double>() >= 0.05;
+    });
     ASSERT_EQ(run["status"], "running") << run.dump().substr(0, 300);
     srv.Signal(SIGKILL);
     EXPECT_EQ(srv.Wait(kDeadline), 128 + SIGKILL);
@@ -227,7 +232,13 @@ TEST_F(FaultTest, SigtermLetsTheRequestInFlightFinishAndExitsZero) {
       conn.Send("POST /v1/frequencies HTTP/1.1\r\nHost: 127.0.0.1\r\n"
                 "Content-Type: application/json\r\nContent-Length: " +
                 std::to_string(body.size()) + "\r\n\r\n" + body.substr(0, 5)));
-  std::this_thread::sleep_for(300ms);
+  // SIGTERM once the server holds the partial request (a connection in state "reading"; an
+  // idle one it would close at once): wait for that, not for a while.
+  ASSERT_TRUE(testing::WaitUntil([&] {
+    const std::string metrics =
+        testing::RawBody(testing::RawRequest(port, "GET /metrics HTTP/1.1"));
+    return metrics.find("srblab_http_connections{state=\"reading\"} 1") != std::string::npos;
+  }));
   srv.Signal(SIGTERM);
 
   // New connections are refused once it stops listening (bounded wait).
