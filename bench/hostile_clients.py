@@ -28,11 +28,16 @@ With --front-template the script also starts Debian's nginx on a free loopback p
 template (the file deploy/compose.yaml mounts into its nginx service) in front of the server,
 started with the environment compose gives the srblab service, and the clients talk to nginx.
 
-With --check the exit status is 1 when a p99 exceeds --max-healthz-p99-ms or
---max-force-p99-ms, when a normal request failed, when the server's memory grew by more than
---max-rss-growth-mib, or (trickle) when not every trickling client was cut off although the run
-outlasted --header-deadline-s. Exit status 2: the setup failed (no server, no nginx, no file
-descriptors).
+With --check (the ctest Hostile.* and Front.*) the exit status is 1 when what holds at any
+speed of the machine does not: a normal request failed or no request of a kind was made, the
+server's memory grew by more than --max-rss-growth-mib, or (trickle) a trickling client was
+never cut off; for that the hostile clients are held past the measuring time until every one
+was cut at least once (or --cut-wait-s passed: a client that was never cut, whatever the speed,
+sends its whole request in TRICKLE_REQUEST's length in seconds, beyond that wait). Latencies are
+not checked there: a loaded machine is slower, not wrong. With --check-latency (a benchmark, run
+by hand: bench/README.md "Hostile clients") the exit status is also 1 when a p99 exceeds
+--max-healthz-p99-ms or --max-force-p99-ms or (trickle) the first cut came more than 2 s after
+--header-deadline-s. Exit status 2: the setup failed (no server, no nginx, no file descriptors).
 """
 
 import argparse
@@ -51,7 +56,9 @@ import urllib.parse
 
 TRICKLE_REQUEST = (b"POST /v1/frequencies HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                    b"Content-Length: 19\r\n\r\n{\"speed_rpm\": 750}\n")
-NORMAL_TIMEOUT_S = 10.0  # a normal request slower than this counts as failed, at this latency
+# A normal request slower than this counts as failed, at this latency: far above any loaded
+# machine's latency, so that --check fails only for a request that is never answered.
+NORMAL_TIMEOUT_S = 60.0
 
 
 def percentile(values, q):
@@ -292,6 +299,11 @@ async def run(args, host, port, pids):
     results = await loop.run_in_executor(None, receiver.recv)
     rss_during, threads_during = rss_mib(pids), threads_of(pids[0] if pids else None)
     measurer.join(5)
+    if args.check and args.scenario == "trickle":
+        # Every trickling client cut off is an event to wait for, not a race with the clock.
+        give_up = time.monotonic() + args.cut_wait_s
+        while len(tally.clients_cut) < args.count and time.monotonic() < give_up:
+            await asyncio.sleep(0.1)
     stop.set()
     await asyncio.wait(tasks, timeout=5)
     for t in tasks:
@@ -415,7 +427,12 @@ def main():
     parser.add_argument("--warmup-s", type=float, default=2.0)
     parser.add_argument("--interval-s", type=float, default=1.0, help="trickle: seconds per byte")
     parser.add_argument("--reopen-delay-s", type=float, default=0.5)
-    parser.add_argument("--check", action="store_true")
+    parser.add_argument("--check", action="store_true",
+                        help="fail on what holds at any speed (the ctest)")
+    parser.add_argument("--check-latency", action="store_true",
+                        help="also fail on the p99 bounds and the first cut's time (benchmark)")
+    parser.add_argument("--cut-wait-s", type=float, default=60,
+                        help="--check, trickle: how long to wait for every client to be cut")
     parser.add_argument("--max-healthz-p99-ms", type=float, default=100)
     parser.add_argument("--max-force-p99-ms", type=float, default=1000)
     parser.add_argument("--max-rss-growth-mib", type=float, default=64)
@@ -463,26 +480,30 @@ def main():
         "rss_mib": {"before": rss_before, "during": rss_during}, "server_threads": threads,
     }
     print(json.dumps(report) if args.json else json.dumps(report, indent=2))
-    if not args.check:
+    if not (args.check or args.check_latency):
         return 0
     failures = []
-    if not report["healthz"]["p99_ms"] <= args.max_healthz_p99_ms:
-        failures.append(f"/healthz p99 {report['healthz']['p99_ms']} ms > {args.max_healthz_p99_ms}")
-    if not report["force_profile"]["p99_ms"] <= args.max_force_p99_ms:
-        failures.append(
-            f"force-profile p99 {report['force_profile']['p99_ms']} ms > {args.max_force_p99_ms}")
+    if args.check_latency:
+        if not report["healthz"]["p99_ms"] <= args.max_healthz_p99_ms:
+            failures.append(
+                f"/healthz p99 {report['healthz']['p99_ms']} ms > {args.max_healthz_p99_ms}")
+        if not report["force_profile"]["p99_ms"] <= args.max_force_p99_ms:
+            failures.append(f"force-profile p99 {report['force_profile']['p99_ms']} ms > "
+                            f"{args.max_force_p99_ms}")
+        if args.scenario == "trickle" and tally.first_cut_s is not None and \
+                tally.first_cut_s > args.header_deadline_s + 2:
+            failures.append(f"the first cut came at {tally.first_cut_s} s, after the deadline")
+    if not report["healthz"]["n"] or not report["force_profile"]["n"]:
+        failures.append("the normal client made no request of a kind")
     if report["error_count"]:
         failures.append(f"{report['error_count']} normal requests failed: {report['errors'][:3]}")
     if rss_before is not None and rss_during is not None and \
             rss_during - rss_before > args.max_rss_growth_mib:
         failures.append(f"memory grew {rss_during - rss_before:.1f} MiB > "
                         f"{args.max_rss_growth_mib}")
-    if args.scenario == "trickle" and args.warmup_s + args.seconds > args.header_deadline_s + 2:
-        if len(tally.clients_cut) < args.count:
-            failures.append(f"only {len(tally.clients_cut)} of {args.count} trickling clients "
-                            "were cut off by the header deadline")
-        if tally.first_cut_s is not None and tally.first_cut_s > args.header_deadline_s + 2:
-            failures.append(f"the first cut came at {tally.first_cut_s} s, after the deadline")
+    if args.scenario == "trickle" and len(tally.clients_cut) < args.count:
+        failures.append(f"only {len(tally.clients_cut)} of {args.count} trickling clients "
+                        "were cut off by the header deadline")
     for f in failures:
         print("hostile_clients: FAIL: " + f, file=sys.stderr)
     return 1 if failures else 0

@@ -112,13 +112,14 @@ endif()
 
 # Slow, idle and many clients (bench/hostile_clients.py --check, docs/RELIABILITY.md "Slow, idle
 # and many clients"): hostile connections from 127.0.0.2... while a normal client on 127.0.0.1
-# must see /healthz p99 < 100 ms, a new force profile p99 < 1 s, no failure, bounded memory, and
-# trickling clients cut off by the header deadline. Directly (the silent case with the
+# must get every request answered, memory stays bounded, and every trickling client is cut off
+# by the header deadline (the script waits for that). Directly (the silent case with the
 # per-address cap above 500, so that the gate holds all of them; the trickle case with a 3 s
 # header deadline), and through Debian's nginx with deploy/nginx/srblab.conf.template and the
-# srblab settings of deploy/compose.yaml (its real 10 s deadlines). Latency figures of the
-# Release binary: not in sanitized builds (tests/server/connection_gate_test.cc runs there).
-# Each alone (RUN_SERIAL: other tests on the two cores would be measured too), 12-15 s each.
+# srblab settings of deploy/compose.yaml (its real 10 s deadlines). Nothing here depends on the
+# machine's speed: the p99 latency bounds are a benchmark (--check-latency, bench/README.md
+# "Hostile clients"), run by hand. Release binary only: not in sanitized builds
+# (tests/server/connection_gate_test.cc runs there).
 if(TARGET srblab AND Python3_FOUND AND NOT SRBLAB_SANITIZE)
   set(hostile ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/hostile_clients.py
       --binary $<TARGET_FILE:srblab> --check --json)
@@ -144,7 +145,7 @@ if(TARGET srblab AND Python3_FOUND AND NOT SRBLAB_SANITIZE)
     Hostile.TwoHundredTricklingClientsOverFourAddresses Hostile.FiftyIdleKeepAliveConnections
     Front.FiveHundredSilentConnectionsFromOneAddress
     Front.TwoHundredTricklingClientsOverFourAddresses Front.FiftyIdleKeepAliveConnections
-    PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+    PROPERTIES TIMEOUT 240)
 endif()
 
 # The pages in a real browser: headless Chromium (Debian's chromium, scripts/install-deps.sh)
