@@ -6,6 +6,8 @@
 #   scripts/install-deps.sh --print-runtime   list the runtime packages (tests/deploy checks them)
 #   scripts/install-deps.sh --container  only the container engine and base-image tools that
 #                                        scripts/container-test.sh uses (run by hand, not in CI)
+#   scripts/install-deps.sh --stress     only the CPU hog that scripts/stress-suite.sh runs beside
+#                                        the suite (run by hand, not in CI)
 set -euo pipefail
 
 BUILD_PACKAGES=(
@@ -41,6 +43,10 @@ CONTAINER_PACKAGES=(
   python3
 )
 
+# The suite under load (scripts/stress-suite.sh, docs/RELIABILITY.md "The suite under load"):
+# stress-ng keeps both cores busy while ctest runs.
+STRESS_PACKAGES=(stress-ng)
+
 if [[ "${1:-}" == "--print-runtime" ]]; then
   printf '%s\n' "${RUNTIME_PACKAGES[@]}"
   exit 0
@@ -49,6 +55,8 @@ if [[ "${1:-}" == "--runtime" ]]; then
   wanted=("${RUNTIME_PACKAGES[@]}")
 elif [[ "${1:-}" == "--container" ]]; then
   wanted=("${CONTAINER_PACKAGES[@]}")
+elif [[ "${1:-}" == "--stress" ]]; then
+  wanted=("${STRESS_PACKAGES[@]}")
 else
   wanted=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}")
   if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
