@@ -1,10 +1,11 @@
-// What durability costs the SQLite run store (docs/RELIABILITY.md "Durability"): the commits of
-// one run in a WAL database in this machine's temp directory, three ways. NORMAL: no sync (the
-// store's --durability relaxed). FULL: synchronous=FULL, every commit synced. WalSync: NORMAL
-// and one explicit sync of the log's file after the commits that must be durable (how the store
-// does --durability strict, server/sqlite_run_store.cc SyncLog). An instant run is one commit
-// of a 10 kB row; a job is that row queued, 19 progress updates (one per 5 %, as run_service.cc
-// writes them) and the 10 kB result: two commits that must be durable, 19 that need not be.
+// What durability costs the SQLite run store (docs/RELIABILITY.md "Durability: a power cut"):
+// the commits of one run in a WAL database in this machine's temp directory, three ways.
+// NORMAL: no sync (the store's --durability relaxed). FULL: synchronous=FULL, every commit
+// synced. WalSync: NORMAL and one explicit sync of the log's file after the commits that must
+// be durable (how the store does --durability strict, server/sqlite_run_store.cc SyncLog). An
+// instant run is one commit of a 10 kB row; a job is that row queued, 19 progress updates (one
+// per 5 %, as run_service.cc writes them) and the 10 kB result: two commits that must be
+// durable, 19 that need not be.
 #include <benchmark/benchmark.h>
 #include <sqlite3.h>
 #include <unistd.h>

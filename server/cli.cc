@@ -148,8 +148,9 @@ Durability ParseDurability(const std::string& flag, const std::string& text) {
   throw UsageError(flag + " wants strict or relaxed, got '" + text + "'");
 }
 
-// Test only (`--test-hold-jobs FILE`, for tests/browser/pages_test.py, which drives the real
-// binary from outside): api::Compute, but a job stops at its first progress of at least
+// Test only (`--test-hold-jobs FILE`, for the tests that drive the real binary from outside:
+// tests/browser/pages_test.py, tests/server/fault_test.cc, tests/deploy/two_replicas_test.py):
+// api::Compute, but a job stops at its first progress of at least
 // kHoldAtProgress below 1 and waits there while FILE exists (or until it is cancelled). A test
 // creates FILE, sees the job's progress between 0 and 1 for as long as it looks, and removes FILE
 // to let the job finish: no race with how fast the job runs.
@@ -268,7 +269,7 @@ usage:
       shares them between replicas, each with its own --instance name (default: hostname).
       --durability strict (the default) syncs a SQLite run to disk before its URL is answered;
       relaxed skips that sync: faster jobs, but a power cut or OS crash may lose the runs
-      stored since the last checkpoint (docs/RELIABILITY.md "Durability").
+      stored since the last checkpoint (docs/RELIABILITY.md "Durability: a power cut").
       --max-runs / --max-store-mb evict the oldest finished, unpinned runs beyond that many
       runs or MiB (0: no limit, the default); their URLs then answer 410.
       Connections wait in an event loop until a request is whole: its head must arrive within
@@ -278,13 +279,14 @@ usage:
       limit) are held, --max-connections-per-address (64; 0: no cap, behind a front) from
       one address, else 503.
       Environment: SRBLAB_HOST, SRBLAB_PORT, SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE,
-      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_DURABILITY, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
-      SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT, SRBLAB_BODY_MIN_RATE,
-      SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS, SRBLAB_MAX_CONNECTIONS_PER_ADDRESS
-      (flags win).
+      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_DURABILITY, SRBLAB_INSTANCE,
+      SRBLAB_MAX_RUNS, SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT,
+      SRBLAB_BODY_MIN_RATE, SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS,
+      SRBLAB_MAX_CONNECTIONS_PER_ADDRESS (flags win).
       SIGTERM/SIGINT drain and exit 0.
       Test only: --test-hold-jobs FILE holds each job at its first progress of 10 % or more
-      while FILE exists (tests/browser/pages_test.py).
+      while FILE exists (for tests that drive this binary: docs/RELIABILITY.md "The suite
+      under load").
   srblab run REQUEST.json --out DIR [--route NAME]
   srblab run SIGNAL.csv|.wav|.flac --route diagnose --out DIR [--set NAME=VALUE ...]
       One computation without HTTP: writes DIR/result.json, every CSV and PNG, and prints

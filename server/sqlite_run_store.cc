@@ -18,9 +18,9 @@
 // followed by an explicit sync of the write-ahead log (SyncLog) before the call returns. One
 // fsync per such commit, as synchronous=FULL costs, but the progress updates of a job (one per
 // 5 %) are not synced each: bench/durability_bench.cc measured a job's commits at 1.2 ms with
-// the explicit sync and 6.7 ms with FULL, an instant run's at 0.36 ms and 0.34 ms (docs/
-// RELIABILITY.md "Durability"). The sync goes through SQLite's VFS (the log's sqlite3_file),
-// which is how tests/server/power_cut_test.cc sees it.
+// the explicit sync and 6.7 ms with FULL, an instant run's at 0.36 ms and 0.34 ms
+// (docs/RELIABILITY.md "Durability: a power cut"). The sync goes through SQLite's VFS (the log's
+// sqlite3_file), which is how tests/server/power_cut_test.cc sees it.
 #include <sqlite3.h>
 
 #include <mutex>

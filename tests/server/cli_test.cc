@@ -117,6 +117,24 @@ TEST(ParseServeOptions, StoreAndInstanceFromFlagsOrEnvironment) {
   EXPECT_THROW(ParseServeOptions({"--instance="}, FakeEnv({})), UsageError);
 }
 
+TEST(ParseServeOptions, DurabilityIsStrictUnlessRelaxedByFlagOrEnvironment) {
+  EXPECT_EQ(ParseServeOptions({}, FakeEnv({})).durability, Durability::kStrict);
+  const auto env = FakeEnv({{"SRBLAB_DURABILITY", "relaxed"}});
+  EXPECT_EQ(ParseServeOptions({}, env).durability, Durability::kRelaxed);
+  EXPECT_EQ(ParseServeOptions({"--durability=strict"}, env).durability, Durability::kStrict);
+  EXPECT_EQ(ParseServeOptions({"--durability", "relaxed"}, FakeEnv({})).durability,
+            Durability::kRelaxed);
+  EXPECT_THROW(ParseServeOptions({"--durability", "full"}, FakeEnv({})), UsageError);
+  EXPECT_THROW(ParseServeOptions({}, FakeEnv({{"SRBLAB_DURABILITY", "off"}})), UsageError);
+}
+
+// Test only: --test-hold-jobs FILE makes the job computation wait while FILE exists.
+TEST(ParseServeOptions, TestHoldJobsReplacesTheJobComputation) {
+  EXPECT_FALSE(ParseServeOptions({}, FakeEnv({})).job_compute);
+  EXPECT_TRUE(ParseServeOptions({"--test-hold-jobs", "/tmp/hold"}, FakeEnv({})).job_compute);
+  EXPECT_THROW(ParseServeOptions({"--test-hold-jobs="}, FakeEnv({})), UsageError);
+}
+
 TEST(ParseServeOptions, RetentionLimitsFromFlagsOrEnvironment) {
   ServerOptions o = ParseServeOptions({}, FakeEnv({}));
   EXPECT_EQ(o.max_runs, 0) << "no limit by default";

@@ -1,12 +1,13 @@
-// A run whose URL was answered survives a power cut (docs/RELIABILITY.md "Durability"): runs
-// are answered by the real server and its SQLite store over HTTP while the store's files go
+// A run whose URL was answered survives a power cut (docs/RELIABILITY.md "Durability: a power
+// cut"): runs are answered by the real server and its SQLite store over HTTP while its files go
 // through PowerCutVfs (power_cut_vfs.h), which keeps every write not yet synced in memory and
 // drops it when the power fails. The power fails at a seeded random write, truncate or sync
 // once at least kAnswered runs were answered; the server is stopped (nothing it writes after
 // the cut reaches the disk), the power comes back, a new server opens the same files, and every
 // run answered before the cut must be there: an instant run done with the result it was
-// answered with, a job (answered 202) with its row. With --durability relaxed the same cut
-// after kAnswered instant runs, before any checkpoint, loses runs: the test can fail.
+// answered with, a job (answered 202) with its row; the same once the log was checkpointed
+// into the database and started over (large runs). With --durability relaxed the same cut after
+// kAnswered instant runs, before any checkpoint, loses runs: the test can fail.
 #include <gtest/gtest.h>
 
 #include <random>

@@ -131,7 +131,7 @@ class RunStore {
                        const std::vector<uint8_t>& png) = 0;
 };
 
-// When the SQLite store's commits reach the disk (docs/RELIABILITY.md "Durability",
+// When the SQLite store's commits reach the disk (docs/RELIABILITY.md "Durability: a power cut",
 // `--durability`). kStrict (the default): Put, Finish, Delete, SetPinned, RequestCancel and
 // MarkUnfinishedFailed return once their commit is synced to the write-ahead log on disk, so a run
 // whose URL was answered survives a power cut or an OS crash; progress updates, cached plots and
