@@ -9,3 +9,10 @@ if(SRBLAB_BENCH_SOURCES)
   # The diagnosis benchmark reads a measured record from tests/testdata/measured.
   target_compile_definitions(srblab_bench PRIVATE SRBLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The diagnosis on every shipped measured record (tests/testdata/measured/records.csv): the
+# confusion matrix of docs/DIAGNOSIS.md. Not a Google Benchmark: one pass, a table.
+add_executable(srblab_diagnose_records ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_records.cc)
+target_link_libraries(srblab_diagnose_records PRIVATE srblab::engine PkgConfig::SNDFILE)
+target_compile_definitions(srblab_diagnose_records PRIVATE
+  SRBLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

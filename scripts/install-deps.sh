@@ -6,6 +6,7 @@
 #   scripts/install-deps.sh --print-runtime   list the runtime packages (tests/deploy checks them)
 #   scripts/install-deps.sh --container  only the container engine and base-image tools that
 #                                        scripts/container-test.sh uses (run by hand, not in CI)
+#   scripts/install-deps.sh --bench      also the benchmark-only packages (BENCH_PACKAGES)
 set -euo pipefail
 
 BUILD_PACKAGES=(
@@ -41,6 +42,10 @@ CONTAINER_PACKAGES=(
   python3
 )
 
+# Benchmarks only, never a build or test dependency: bench/textbook_envelope.py, the textbook
+# SciPy envelope method that docs/DIAGNOSIS.md compares the diagnosis against.
+BENCH_PACKAGES=(python3-numpy python3-scipy)
+
 if [[ "${1:-}" == "--print-runtime" ]]; then
   printf '%s\n' "${RUNTIME_PACKAGES[@]}"
   exit 0
@@ -49,6 +54,9 @@ if [[ "${1:-}" == "--runtime" ]]; then
   wanted=("${RUNTIME_PACKAGES[@]}")
 elif [[ "${1:-}" == "--container" ]]; then
   wanted=("${CONTAINER_PACKAGES[@]}")
+elif [[ "${1:-}" == "--bench" ]]; then
+  wanted=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}"
+    "${BENCH_PACKAGES[@]}")
 else
   wanted=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}")
   if ! command -v node >/dev/null || ! command -v npm >/dev/null; then

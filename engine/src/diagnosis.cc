@@ -11,6 +11,7 @@
 #include <string>
 
 #include "internal/band_envelope.h"
+#include "internal/diagnosis_verdict.h"
 #include "internal/kurtogram_detail.h"
 #include "internal/prewhitening_detail.h"
 #include "internal/signal_checks.h"
@@ -90,114 +91,6 @@ std::string Hz(double v) {
   return buf;
 }
 
-std::string BandWords(const DemodulationBand& b) {
-  std::ostringstream os;
-  os << "band " << Hz(b.low_hz) << "-" << Hz(b.high_hz) << " Hz ("
-     << (b.from_kurtogram ? "kurtogram" : "requested") << ", SK " << Hz(b.kurtosis) << ")";
-  return os.str();
-}
-
-const char* Words(FaultType t) {
-  switch (t) {
-    case FaultType::kOuterRace:
-      return "outer race";
-    case FaultType::kInnerRace:
-      return "inner race";
-    case FaultType::kRollingElement:
-      return "rolling element";
-    case FaultType::kCage:
-      return "cage";
-  }
-  return "unknown";
-}
-
-const char* FundamentalName(FaultType t) {
-  switch (t) {
-    case FaultType::kOuterRace:
-      return "BPFO";
-    case FaultType::kInnerRace:
-      return "BPFI";
-    case FaultType::kRollingElement:
-      return "2xBSF";
-    case FaultType::kCage:
-      return "FTF";
-  }
-  return "?";
-}
-
-Verdict VerdictOf(FaultType t) {
-  switch (t) {
-    case FaultType::kOuterRace:
-      return Verdict::kOuterRace;
-    case FaultType::kInnerRace:
-      return Verdict::kInnerRace;
-    case FaultType::kRollingElement:
-      return Verdict::kRollingElement;
-    case FaultType::kCage:
-      return Verdict::kCage;
-  }
-  return Verdict::kInconclusive;
-}
-
-// The verdict and summary of d; its family frequencies are in `unit` ("Hz", or "orders").
-void Decide(Diagnosis& d, const std::string& unit = "Hz") {
-  const std::vector<FaultFamily> faults = d.Faults();
-  std::ostringstream os;
-  if (!faults.empty()) {
-    const FaultFamily& top = faults.front();
-    d.verdict = VerdictOf(top.type);
-    double strongest = 0;
-    for (const FamilyLine& l : top.harmonics)
-      strongest = std::max(strongest, l.above_background_db);
-    char slip[32];
-    std::snprintf(slip, sizeof slip, "%+.1f", 100 * top.slip);
-    std::string w = Words(top.type);
-    w[0] = static_cast<char>(std::toupper(w[0]));
-    os << w << " fault: " << FundamentalName(top.type) << " family at " << Hz(top.found_hz) << " "
-       << unit << " (kinematic " << Hz(top.kinematic_hz) << " " << unit << ", slip " << slip
-       << " %), " << top.harmonics.size() << " harmonics";
-    if (!top.sidebands.empty()) os << " and " << top.sidebands.size() << " sidebands";
-    os << " up to " << static_cast<int>(std::lround(strongest)) << " dB above background, score "
-       << static_cast<int>(std::lround(top.score));
-    for (size_t i = 1; i < faults.size(); ++i) {
-      os << "; also " << Words(faults[i].type) << " at " << Hz(faults[i].found_hz) << " " << unit
-         << " (score " << static_cast<int>(std::lround(faults[i].score)) << ")";
-    }
-    os << "; " << BandWords(d.band) << ".";
-    d.summary = os.str();
-    return;
-  }
-  const FaultFamily* weak = nullptr;
-  const FaultFamily* untestable = nullptr;
-  for (const FaultFamily& f : d.families) {
-    if (f.status == FamilyStatus::kWeak && (!weak || f.score > weak->score)) weak = &f;
-    if (f.status == FamilyStatus::kUntestable && f.type != FaultType::kCage && !untestable) {
-      untestable = &f;
-    }
-  }
-  if (weak) {
-    d.verdict = Verdict::kInconclusive;
-    os << "Inconclusive: " << Words(weak->type) << " lines near " << Hz(weak->found_hz) << " "
-       << unit << " stand above the background (score " << Hz(weak->score)
-       << ") but are not a fault's"
-       << " comb (" << weak->harmonics.size() << " harmonics, " << weak->sidebands.size()
-       << " sidebands found); " << BandWords(d.band) << ".";
-  } else if (untestable) {
-    d.verdict = Verdict::kInconclusive;
-    os << "Inconclusive: the record or band cannot resolve the " << Words(untestable->type)
-       << " family (" << FundamentalName(untestable->type) << " " << Hz(untestable->kinematic_hz)
-       << " " << unit << ", resolution " << Hz(d.envelope_spectrum.resolution_hz) << " " << unit
-       << "); " << BandWords(d.band) << ".";
-  } else {
-    d.verdict = Verdict::kHealthy;
-    const FaultFamily& best = d.families.front();
-    os << "Healthy: no fault family stands above the background; strongest " << Words(best.type)
-       << " (score " << Hz(best.score) << " < " << Hz(kFamilyScoreThreshold) << "); "
-       << BandWords(d.band) << ".";
-  }
-  d.summary = os.str();
-}
-
 // Power of the (not yet prewhitened) record per band, as a fraction of the whole.
 class BandPower {
  public:
@@ -219,48 +112,86 @@ class BandPower {
   std::vector<double> cumulative_;
 };
 
-// The kurtogram of the prewhitened record and the demodulation band: the request's, else the
-// band of largest spectral kurtosis among the usable ones (kMinHarmonicsInBand wide, starting
-// above the families, holding at least kMinBandPower of the raw record).
-// f: the frequencies the band must show (the highest speed's when order tracking).
-void ChooseBand(const DiagnosisSpec& spec, const CharacteristicFrequencies& f,
-                const HalfSpectrum& x, const BandPower& raw_power, Diagnosis& d) {
+// The kurtogram of the prewhitened record x and its candidate demodulation bands: the request's,
+// else up to kCandidateBandsPerPrewhitening of the largest spectral kurtosis among the usable ones
+// (kMinHarmonicsInBand wide, starting above the families, holding at least kMinBandPower of the
+// raw record), each overlapping none chosen before by more than kMaxCandidateBandOverlap.
+// f: the frequencies the bands must show (the highest speed's when order tracking).
+std::vector<DemodulationBand> ChooseBands(const DiagnosisSpec& spec,
+                                          const CharacteristicFrequencies& f, const HalfSpectrum& x,
+                                          const BandPower& raw_power, Kurtogram& kurtogram) {
   const double min_width =
       kMinHarmonicsInBand * HighestFundamental(f) * (1 + spec.slip_band) + f.shaft_hz;
   // Rows down to one level below the finest one still min_width wide (so the 1/3 level under
   // it is there too), as deep as the record allows.
   int level = 0;
   while (0.5 * spec.sample_rate / (2 << level) >= min_width) ++level;
-  d.kurtogram = internal::KurtogramOf(x, std::min(level + 1, MaxKurtogramLevel(x.n)));
+  kurtogram = internal::KurtogramOf(x, std::min(level + 1, MaxKurtogramLevel(x.n)));
   if (spec.band) {
-    d.band.low_hz = spec.band->low_hz;
-    d.band.high_hz = spec.band->high_hz;
-    d.band.reason = "set by the request";
-    return;
+    DemodulationBand b;
+    b.low_hz = spec.band->low_hz;
+    b.high_hz = spec.band->high_hz;
+    b.reason = "set by the request";
+    return {b};
   }
-  std::optional<KurtogramBand> best;
-  for (size_t r = 0; r < d.kurtogram.levels.size(); ++r) {
-    for (size_t i = 0; i < d.kurtogram.kurtosis[r].size(); ++i) {
-      const KurtogramBand b = d.kurtogram.Band(static_cast<int>(r), static_cast<int>(i));
+  std::vector<KurtogramBand> usable;
+  for (size_t r = 0; r < kurtogram.levels.size(); ++r) {
+    for (size_t i = 0; i < kurtogram.kurtosis[r].size(); ++i) {
+      const KurtogramBand b = kurtogram.Band(static_cast<int>(r), static_cast<int>(i));
       if (b.BandwidthHz() < min_width || b.low_hz < min_width ||
           raw_power.Fraction(b.low_hz, b.high_hz) < kMinBandPower) {
         continue;
       }
-      if (!best || b.kurtosis > best->kurtosis) best = b;
+      usable.push_back(b);
     }
   }
-  if (best) {
-    d.band = {best->low_hz, best->high_hz, true, best->level, best->kurtosis, ""};
-    d.band.reason = "largest spectral kurtosis (" + Hz(best->kurtosis) +
-                    ") among the kurtogram's bands at least " + Hz(min_width) +
-                    " Hz wide (3 harmonics of the highest fault frequency and an f_R sideband)," +
-                    " starting above that and holding at least 1e-6 of the record's power";
-  } else {
-    d.band = {0, 0.5 * spec.sample_rate, true, 0, d.kurtogram.kurtosis[0][0], ""};
-    d.band.reason = "the whole band: no kurtogram band is " + Hz(min_width) +
-                    " Hz wide, starts above that and holds 1e-6 of the record's power";
+  std::stable_sort(usable.begin(), usable.end(), [](const KurtogramBand& a, const KurtogramBand& b) {
+    return a.kurtosis > b.kurtosis;
+  });
+  std::vector<DemodulationBand> out;
+  for (const KurtogramBand& b : usable) {
+    if (static_cast<int>(out.size()) == kCandidateBandsPerPrewhitening) break;
+    bool distinct = true;
+    for (const DemodulationBand& c : out) {
+      const double overlap = std::min(b.high_hz, c.high_hz) - std::max(b.low_hz, c.low_hz);
+      const double narrower = std::min(b.BandwidthHz(), c.high_hz - c.low_hz);
+      distinct &= overlap <= kMaxCandidateBandOverlap * narrower;
+    }
+    if (!distinct) continue;
+    DemodulationBand d{b.low_hz, b.high_hz, true, b.level, b.kurtosis, ""};
+    d.reason = std::string(out.empty() ? "largest" : "next largest") + " spectral kurtosis (" +
+               Hz(b.kurtosis) + ") among the kurtogram's bands at least " + Hz(min_width) +
+               " Hz wide (3 harmonics of the highest fault frequency and an f_R sideband)," +
+               " starting above that and holding at least 1e-6 of the record's power" +
+               (out.empty() ? "" : ", overlapping no band of larger kurtosis by half");
+    out.push_back(d);
   }
+  if (out.empty()) {
+    DemodulationBand d{0, 0.5 * spec.sample_rate, true, 0, kurtogram.kurtosis[0][0], ""};
+    d.reason = "the whole band: no kurtogram band is " + Hz(min_width) +
+               " Hz wide, starts above that and holds 1e-6 of the record's power";
+    out.push_back(d);
+  }
+  return out;
 }
+
+// One prewhitening of the record: its spectrum, kurtogram and candidate bands.
+struct Preprocessed {
+  Prewhitening prewhitening;
+  int ar_order;
+  HalfSpectrum x;
+  Kurtogram kurtogram;
+  std::vector<DemodulationBand> bands;
+};
+
+// One candidate's SES and families.
+struct CandidateFit {
+  size_t pre = 0;  // its Preprocessed
+  DemodulationBand band;
+  int lo = 0, hi = 0;  // the band's bins
+  Spectrum ses;
+  FamilyFit fit;
+};
 
 // |z|² is computed on this many times the points its band needs, so that linear interpolation
 // between them (at the instants the target angles are reached) follows the band-limited
@@ -304,7 +235,8 @@ void LowPass(std::vector<double>& e, double rate, double cutoff_hz) {
 }
 
 OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x, int lo, int hi,
-                                const DemodulationBand& band) {
+                                const DemodulationBand& band, Prewhitening prewhitening,
+                                size_t tried) {
   OrderDiagnosis o;
   const std::vector<double>& theta = spec.shaft_angle;
   const double fs = spec.sample_rate, turn = 2 * std::numbers::pi;
@@ -338,17 +270,21 @@ OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x
   FamilyFitOptions options;
   options.slip_band = spec.slip_band;
   options.max_frequency_hz = width_hz / o.max_shaft_hz;  // lines the band holds at every speed
+  // The band was chosen among `tried` candidates on the same record: the same correction.
+  options.candidates = static_cast<double>(tried);
   FamilyFit fit = FitFaultFamilies(o.envelope_spectrum, o.orders, options);
   Diagnosis od;
   od.families = std::move(fit.families);
-  od.envelope_spectrum = std::move(o.envelope_spectrum);  // lent to Decide, not copied
+  od.envelope_spectrum = std::move(o.envelope_spectrum);  // lent to Summarize, not copied
   od.band = band;
-  Decide(od, "orders");
+  od.prewhitening = prewhitening;
+  internal::Summarize(internal::Judge({&od.families}), od, "orders", tried);
   o.envelope_spectrum = std::move(od.envelope_spectrum);
   o.families = std::move(od.families);
   o.background = std::move(fit.background);
   o.shaft_order = fit.shaft_hz;
   o.verdict = od.verdict;
+  o.suspects = od.suspects;
   o.summary = "Order tracked (" + Hz(o.min_shaft_hz * 60) + "-" + Hz(o.max_shaft_hz * 60) +
               " rpm): " + od.summary;
   return o;
@@ -376,6 +312,7 @@ const char* ToString(Verdict verdict) {
 
 std::vector<FaultFamily> Diagnosis::Faults() const {
   std::vector<FaultFamily> out;
+  if (verdict == Verdict::kHealthy || verdict == Verdict::kInconclusive) return out;
   for (const FaultFamily& f : families) {
     if (f.status == FamilyStatus::kClear) out.push_back(f);
   }
@@ -386,16 +323,8 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   Validate(spec);
   const bool tracked = !spec.shaft_angle.empty();
   if (tracked) ValidateShaftAngle(spec);
-  Diagnosis d;
-  d.prewhitening = spec.prewhitening;
-  HalfSpectrum x = internal::ForwardHalfSpectrum(spec.signal, spec.sample_rate, kEndTaper);
-  const BandPower raw_power(x);
-  if (spec.prewhitening == Prewhitening::kCepstral) {
-    internal::CepstralPrewhitenBins(x);
-  } else if (spec.prewhitening == Prewhitening::kAutoregressive) {
-    d.ar_order = ChooseArOrder(spec.signal, ArMaxOrder(spec));
-    internal::ArFilterBins(x, FitArModel(spec.signal, d.ar_order));
-  }
+  const HalfSpectrum raw = internal::ForwardHalfSpectrum(spec.signal, spec.sample_rate, kEndTaper);
+  const BandPower raw_power(raw);
   CharacteristicFrequencies band_frequencies = spec.frequencies;
   if (tracked) {  // the band must show the families at the record's highest speed
     const std::vector<double>& a = spec.shaft_angle;
@@ -409,30 +338,78 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
       *v *= std::max(1.0, scale);
     }
   }
-  ChooseBand(spec, band_frequencies, x, raw_power, d);
-  int lo = 0, hi = 0;
-  internal::BandBins(x, d.band.low_hz, d.band.high_hz, &lo, &hi);
-  if (!d.band.from_kurtogram) {
-    d.band.kurtosis = internal::ComplexKurtosis(
-        internal::BandEnvelope(x, lo, hi, internal::SmoothFftSize(hi - lo)));
+  // Every prewhitening's spectrum, kurtogram and bands first: the number of candidates is the
+  // correction every family's score takes.
+  std::vector<Preprocessed> pre;
+  const std::vector<Prewhitening> kinds =
+      spec.prewhitening ? std::vector<Prewhitening>{*spec.prewhitening}
+                        : std::vector<Prewhitening>{Prewhitening::kCepstral,
+                                                    Prewhitening::kAutoregressive,
+                                                    Prewhitening::kNone};
+  size_t tried = 0;
+  for (Prewhitening kind : kinds) {
+    Preprocessed p{kind, 0, raw, {}, {}};
+    if (kind == Prewhitening::kCepstral) {
+      internal::CepstralPrewhitenBins(p.x);
+    } else if (kind == Prewhitening::kAutoregressive) {
+      p.ar_order = ChooseArOrder(spec.signal, ArMaxOrder(spec));
+      internal::ArFilterBins(p.x, FitArModel(spec.signal, p.ar_order));
+    }
+    p.bands = ChooseBands(spec, band_frequencies, p.x, raw_power, p.kurtogram);
+    tried += p.bands.size();
+    pre.push_back(std::move(p));
   }
-  d.envelope_spectrum = SquaredEnvelopeSpectrum(x, lo, hi);
-
   FamilyFitOptions options;
   options.slip_band = spec.slip_band;
-  options.max_frequency_hz = d.band.high_hz - d.band.low_hz;
-  FamilyFit fit = FitFaultFamilies(d.envelope_spectrum, spec.frequencies, options);
-  d.families = std::move(fit.families);
-  d.background = std::move(fit.background);
-  d.shaft_hz = fit.shaft_hz;
-  Decide(d);
+  options.candidates = static_cast<double>(tried);
+  std::vector<CandidateFit> fits;
+  for (size_t k = 0; k < pre.size(); ++k) {
+    for (DemodulationBand& band : pre[k].bands) {
+      CandidateFit c;
+      c.pre = k;
+      internal::BandBins(pre[k].x, band.low_hz, band.high_hz, &c.lo, &c.hi);
+      if (!band.from_kurtogram) {
+        band.kurtosis = internal::ComplexKurtosis(
+            internal::BandEnvelope(pre[k].x, c.lo, c.hi, internal::SmoothFftSize(c.hi - c.lo)));
+      }
+      c.band = band;
+      c.ses = SquaredEnvelopeSpectrum(pre[k].x, c.lo, c.hi);
+      options.max_frequency_hz = band.high_hz - band.low_hz;
+      c.fit = FitFaultFamilies(c.ses, spec.frequencies, options);
+      fits.push_back(std::move(c));
+    }
+  }
+  std::vector<const std::vector<FaultFamily>*> evidence;
+  for (const CandidateFit& c : fits) evidence.push_back(&c.fit.families);
+  const internal::Judgement j = internal::Judge(evidence);
+
+  Diagnosis d;
+  for (size_t i = 0; i < fits.size(); ++i) {
+    const CandidateFit& c = fits[i];
+    const FaultFamily& best = c.fit.families.front();
+    d.candidates.push_back({pre[c.pre].prewhitening, pre[c.pre].ar_order, c.band, best.type,
+                            best.status, best.score, i == j.decided});
+  }
+  CandidateFit& chosen = fits[j.decided];
+  Preprocessed& p = pre[chosen.pre];
+  d.prewhitening = p.prewhitening;
+  d.ar_order = p.ar_order;
+  d.band = chosen.band;
+  d.kurtogram = std::move(p.kurtogram);
+  d.envelope_spectrum = std::move(chosen.ses);
+  d.families = std::move(chosen.fit.families);
+  d.background = std::move(chosen.fit.background);
+  d.shaft_hz = chosen.fit.shaft_hz;
+  internal::Summarize(j, d, "Hz", tried);
   if (tracked) {
-    d.orders = DiagnoseInOrders(spec, x, lo, hi, d.band);
+    d.orders = DiagnoseInOrders(spec, p.x, chosen.lo, chosen.hi, d.band, d.prewhitening, tried);
     d.verdict = d.orders->verdict;
+    d.suspects = d.orders->suspects;
     d.summary = d.orders->summary;
   }
   if (spec.geometry) {
-    d.spall_size = internal::EstimateSpallSize(x, lo, hi, d, *spec.geometry, tracked);
+    d.spall_size =
+        internal::EstimateSpallSize(p.x, chosen.lo, chosen.hi, d, *spec.geometry, tracked);
   }
   return d;
 }

@@ -76,6 +76,7 @@ struct Candidate {
 struct TestedLine {
   int order, sideband;
   Candidate c;
+  bool ftf = false;  // a rolling element family's supporting line at order · FTF
 };
 
 struct Fit {
@@ -91,11 +92,39 @@ struct FamilySpec {
   FaultType type;
   double kinematic_hz;
   double modulation_hz;  // scored sidebands at ± this (0: none)
+  int bsf_multiple = 0;  // rolling element: the fundamental in BSFs (1 or 2)
 };
+
+// True when every line the rolling element family found lies within a bin of a multiple of one
+// frequency g inside the FTF's slip band (g = fundamental / n): its comb and sidebands are then
+// one comb of the cage rate, which a race fault's pattern (BPFO = N · FTF) or the cage make as
+// well, and the record cannot tell them apart (for the CWRU bearing BSF ≈ 5.92 FTF, for the
+// paper's 2 × BSF ≈ 18.97 FTF: a bin or less apart on short records).
+bool OnCageRateComb(const FaultFamily& family, double ftf_hz, double slip_band, double df) {
+  if (family.harmonics.empty()) return false;
+  const double n = std::max(1.0, std::round(family.found_hz / ftf_hz));
+  const double g = family.found_hz / n;
+  if (std::abs(g / ftf_hz - 1) > slip_band) return false;
+  auto on = [&](const FamilyLine& l) {
+    return std::abs(l.frequency_hz - std::round(l.frequency_hz / g) * g) <= df;
+  };
+  for (const std::vector<FamilyLine>* lines :
+       {&family.harmonics, &family.sidebands, &family.ftf_lines}) {
+    for (const FamilyLine& l : *lines) {
+      if (!on(l)) return false;
+    }
+  }
+  return true;
+}
+
+// Hypotheses the rolling element family is the best of: a BSF or a 2 × BSF comb, each with or
+// without its FTF lines (Bonferroni: each is scored with this many times its trials).
+constexpr double kRollingElementHypotheses = 4;
 
 class Fitter {
  public:
-  Fitter(const Spectrum& ses, double top_hz) : a_(ses.amplitude), df_(ses.resolution_hz) {
+  Fitter(const Spectrum& ses, double top_hz, double candidates)
+      : a_(ses.amplitude), df_(ses.resolution_hz), candidates_(candidates) {
     last_ = std::min(static_cast<int>(a_.size()) - 2, static_cast<int>(top_hz / df_));
     last_ = std::max(last_, 1);
     const int n = static_cast<int>(a_.size());
@@ -167,9 +196,25 @@ class Fitter {
       best.evidence = 0;
       return best;
     }
-    // Independent fundamentals: the top harmonic sweeps 2·tol·f·H/df bins, one window apart.
-    best.trials = std::max(1.0, 2 * tolerance * kinematic_hz * harmonics / (kLineWindowSize * df_));
+    // Independent fundamentals: the top harmonic sweeps 2·tol·f·H/df bins, one window apart;
+    // each candidate spectrum the caller tries is another search of as many.
+    best.trials = candidates_ *
+                  std::max(1.0, 2 * tolerance * kinematic_hz * harmonics / (kLineWindowSize * df_));
     return best;
+  }
+
+  // The fit with its lines at k · ftf_hz (k = 1 .. kFtfSupportLines) added, each looked for in
+  // its window only (no search of its own: the FTF is the kinematic one scaled by the fit's
+  // slip), so the trials stay those of the fit.
+  Fit WithFtfLines(const Fit& fit, double ftf_hz) const {
+    Fit out = fit;
+    for (int k = 1; k <= kFtfSupportLines; ++k) {
+      const std::optional<Candidate> c = Line(k * ftf_hz);
+      if (!c || k * ftf_hz < kMinFundamentalBins * df_) continue;
+      out.evidence += c->minus_log10_p;
+      out.lines.push_back({k, 0, *c, true});
+    }
+    return out;
   }
 
   // Score and the −log10 p over which a line of this fit counts as found.
@@ -244,6 +289,7 @@ class Fitter {
 
   const std::vector<double>& a_;
   double df_;
+  double candidates_ = 1;
   int last_ = 1;
   std::vector<double> background_, r_;
   std::vector<bool> claimed_;
@@ -256,6 +302,7 @@ FaultFamily MakeFamily(const Fitter& fitter, const FamilySpec& spec, const Fit& 
   family.type = spec.type;
   family.kinematic_hz = spec.kinematic_hz;
   family.modulation_hz = spec.modulation_hz;
+  family.bsf_multiple = spec.bsf_multiple;
   family.found_hz = fit.found_hz;
   family.harmonics_tested = fit.harmonics_tested;
   if (!fit.testable) return family;
@@ -265,7 +312,9 @@ FaultFamily MakeFamily(const Fitter& fitter, const FamilySpec& spec, const Fit& 
   for (const TestedLine& t : fit.lines) {
     if (t.c.minus_log10_p <= threshold) continue;
     const FamilyLine line = fitter.Describe(t);
-    if (t.sideband == 0) {
+    if (t.ftf) {
+      family.ftf_lines.push_back(line);
+    } else if (t.sideband == 0) {
       family.harmonics.push_back(line);
       weighted += t.c.r * t.order * line.frequency_hz;
       norm += t.c.r * t.order * t.order;
@@ -275,10 +324,12 @@ FaultFamily MakeFamily(const Fitter& fitter, const FamilySpec& spec, const Fit& 
   }
   if (norm > 0) family.found_hz = weighted / norm;
   family.slip = family.found_hz / family.kinematic_hz - 1;
+  // The modulation shows as sidebands, or for a rolling element as the FTF lines themselves.
+  const bool modulated = spec.modulation_hz <= 0 || !family.sidebands.empty() ||
+                         !family.ftf_lines.empty();
   const bool comb = static_cast<int>(family.harmonics.size()) >= kMinClearHarmonics &&
-                    family.harmonics.front().order <= kMaxLowestClearOrder &&
-                    (spec.modulation_hz <= 0 || !family.sidebands.empty());
-  const size_t found = family.harmonics.size() + family.sidebands.size();
+                    family.harmonics.front().order <= kMaxLowestClearOrder && modulated;
+  const size_t found = family.harmonics.size() + family.sidebands.size() + family.ftf_lines.size();
   family.status = family.score < kFamilyScoreThreshold ? FamilyStatus::kAbsent
                   : comb                               ? FamilyStatus::kClear
                   : found >= kMinWeakLines             ? FamilyStatus::kWeak
@@ -303,6 +354,10 @@ void Validate(const Spectrum& ses, const CharacteristicFrequencies& f,
     os << "fault families: slip_band = " << options.slip_band << " must be in [0, " << kMaxSlipBand
        << "]";
     throw std::invalid_argument(os.str());
+  }
+  if (!(options.candidates >= 1) || !std::isfinite(options.candidates)) {
+    throw std::invalid_argument("fault families: candidates = " +
+                                std::to_string(options.candidates) + " must be at least 1");
   }
   if (options.max_harmonics < 1 || options.max_harmonics > kMaxHarmonicsLimit) {
     throw std::invalid_argument("fault families: max_harmonics = " +
@@ -350,7 +405,7 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
   // Lines beyond the scored harmonics still get explained away, up to one more harmonic.
   const double top_hz = std::min(options.max_frequency_hz,
                                  (options.max_harmonics + 1) * highest * (1 + s) + 3 * f.shaft_hz);
-  Fitter fitter(ses, top_hz);
+  Fitter fitter(ses, top_hz, options.candidates);
   FamilyFit out;
   out.analysed_hz = fitter.TopHz();
 
@@ -367,13 +422,51 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
   const double elements = std::max(1.0, std::round(f.bpfo_hz / f.ftf_hz));  // BPFO = N · FTF
   std::vector<FamilySpec> remaining = {{FaultType::kOuterRace, f.bpfo_hz, 0},
                                        {FaultType::kInnerRace, f.bpfi_hz, fr},
-                                       {FaultType::kRollingElement, 2 * f.bsf_hz, f.ftf_hz},
+                                       {FaultType::kRollingElement, 2 * f.bsf_hz, f.ftf_hz, 2},
                                        {FaultType::kCage, f.ftf_hz, 0}};
+  // The rolling element family: the best-scoring of its hypotheses.
+  auto fit_rolling_element = [&](Fit* raw) {
+    FaultFamily best_family;
+    bool first = true;
+    for (int multiple : {2, 1}) {
+      const FamilySpec spec{FaultType::kRollingElement, multiple * f.bsf_hz, f.ftf_hz, multiple};
+      Fit comb = fitter.FitFamily(spec.kinematic_hz, spec.modulation_hz, options.max_harmonics, s);
+      if (!comb.testable) {
+        if (first) {
+          best_family = MakeFamily(fitter, spec, comb);
+          *raw = comb;
+          first = false;
+        }
+        continue;
+      }
+      comb.trials *= kRollingElementHypotheses;
+      const double ftf = f.ftf_hz * comb.found_hz / spec.kinematic_hz;
+      for (const Fit& h : {comb, fitter.WithFtfLines(comb, ftf)}) {
+        FaultFamily family = MakeFamily(fitter, spec, h);
+        if (first || family.score > best_family.score) {
+          best_family = std::move(family);
+          *raw = h;
+          first = false;
+        }
+      }
+    }
+    // A comb of the cage rate is no rolling element fault's own: weak (inconclusive) at most.
+    if (best_family.status == FamilyStatus::kClear &&
+        OnCageRateComb(best_family, f.ftf_hz, s, fitter.df())) {
+      best_family.status = FamilyStatus::kWeak;
+    }
+    return best_family;
+  };
   bool any_clear = false;
   while (!remaining.empty()) {
     std::vector<FaultFamily> fits;
     std::vector<Fit> raw;
     for (const FamilySpec& spec : remaining) {
+      if (spec.type == FaultType::kRollingElement) {
+        raw.emplace_back();
+        fits.push_back(fit_rolling_element(&raw.back()));
+        continue;
+      }
       raw.push_back(
           fitter.FitFamily(spec.kinematic_hz, spec.modulation_hz, options.max_harmonics, s));
       fits.push_back(MakeFamily(fitter, spec, raw.back()));
@@ -401,10 +494,23 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
       const double pattern_rate = best.type == FaultType::kRollingElement ? f.ftf_hz
                                   : best.type == FaultType::kCage         ? 0.0
                                                                   : best.found_hz / elements;
-      fitter.ClaimComb(best.found_hz, fr, pattern_rate, Fitter::LineThreshold(raw[top]));
+      const double sideband_hz =
+          best.type == FaultType::kRollingElement ? best.modulation_hz : fr;
+      fitter.ClaimComb(best.found_hz, sideband_hz, pattern_rate, Fitter::LineThreshold(raw[top]));
     }
     out.families.push_back(best);
     remaining.erase(remaining.begin() + static_cast<long>(top));
+  }
+  // FTF lines that stood first are still the modulation of a fault found after them.
+  bool fault_behind = false;
+  for (const FaultFamily& family : out.families) {
+    fault_behind |= family.type != FaultType::kCage && family.status == FamilyStatus::kClear;
+  }
+  for (FaultFamily& family : out.families) {
+    if (family.type == FaultType::kCage && fault_behind &&
+        (family.status == FamilyStatus::kClear || family.status == FamilyStatus::kWeak)) {
+      family.status = FamilyStatus::kModulation;
+    }
   }
   std::stable_sort(out.families.begin(), out.families.end(),
                    [](const FaultFamily& x, const FaultFamily& y) { return x.score > y.score; });

@@ -1,11 +1,15 @@
 // Diagnosis of a measured (or simulated) vibration record: is the bearing damaged, where, and how
 // sure; docs DIAGNOSIS.md. One call runs the whole pipeline:
-//   1. prewhitening (prewhitening.h), cepstral by default;
-//   2. the demodulation band: the user's, or the fast kurtogram's band of largest spectral
-//      kurtosis (kurtogram.h) among bands wide enough to show the fault families;
-//   3. the squared envelope spectrum (SES) of that band;
-//   4. the slip-aware fault families in the SES (fault_families.h);
-//   5. the verdict and a one-line summary;
+//   1. prewhitening (prewhitening.h): each of cepstral, autoregressive and none, or the one the
+//      request sets;
+//   2. demodulation bands: the user's, or for each prewhitening the fast kurtogram's bands of
+//      largest spectral kurtosis (kurtogram.h) among bands wide enough to show the fault
+//      families, up to kCandidateBandsPerPrewhitening that do not overlap much;
+//   3. for every candidate (prewhitening × band), the squared envelope spectrum (SES);
+//   4. the slip-aware fault families in each SES (fault_families.h), every score corrected for
+//      the number of candidates tried (Bonferroni), so a score stays a false-alarm probability;
+//   5. the verdict from the evidence of all candidates and a one-line summary: a fault only when
+//      no other part's family competes with it, else inconclusive naming the suspects;
 //   6. with the shaft angle of every sample (order tracking, order_tracking.h): the band's squared
 //      envelope resampled to uniform shaft angle, its order spectrum, the same family search in
 //      orders, and the verdict from it (docs/SIGNALS.md §2).
@@ -51,13 +55,26 @@ struct DemodulationBand {
   std::string reason;           // why this band, in words
 };
 
+// Bands tried per prewhitening when the kurtogram chooses: its best and the next best that
+// overlap none chosen by more than kMaxCandidateBandOverlap of the narrower one.
+inline constexpr int kCandidateBandsPerPrewhitening = 3;
+inline constexpr double kMaxCandidateBandOverlap = 0.5;
+// Two different parts' families compete when the weaker's score (−log10 of its false-alarm
+// probability) is at least this share of the stronger's: the evidence for the weaker is then
+// within a square root of the stronger's probability, too close to name one part.
+inline constexpr double kCompetingScoreRatio = 0.5;
+// A rolling element or race family whose score reaches this (p ≤ 0.1 after the candidates'
+// correction) stands behind FTF lines: they are then its modulation, not a cage fault.
+inline constexpr double kSupportingScore = 1.0;
+
 struct DiagnosisSpec {
   std::vector<double> signal;  // the record, in any unit (acceleration in g or m/s², ...)
   double sample_rate = 0;      // Hz
   // The bearing's kinematic frequencies at the record's speed (CalcCharacteristicFrequencies).
   CharacteristicFrequencies frequencies;
   std::optional<FrequencyBand> band;  // demodulation band override; else the kurtogram's
-  Prewhitening prewhitening = Prewhitening::kCepstral;
+  // The one prewhitening to use; empty: all three are candidates.
+  std::optional<Prewhitening> prewhitening;
   double slip_band = 0.03;  // each fundamental is searched within ± this fraction
   // θ(t_i) of the shaft at every sample (rad, increasing), for order tracking; empty: none.
   // `frequencies` are then those of the record's mean speed.
@@ -81,11 +98,28 @@ struct OrderDiagnosis {
   std::vector<FaultFamily> families;
   double shaft_order = 0;  // f_R as fitted on it (≈ 1)
   Verdict verdict = Verdict::kInconclusive;
+  std::vector<FaultType> suspects;  // inconclusive: the parts in question
   std::string summary;
+};
+
+// One candidate analysis of the record: a prewhitening and a band, and what its SES shows.
+struct DiagnosisCandidate {
+  Prewhitening prewhitening = Prewhitening::kNone;
+  int ar_order = 0;
+  DemodulationBand band;
+  FaultType best_family = FaultType::kOuterRace;  // its family of largest score
+  FamilyStatus best_status = FamilyStatus::kUntestable;
+  double best_score = 0;  // that family's score, corrected for the candidates tried
+  bool decided = false;   // the candidate whose evidence the verdict and families are
 };
 
 struct Diagnosis {
   Verdict verdict = Verdict::kInconclusive;
+  // Inconclusive: the parts whose families stand or compete (strongest first); else empty.
+  std::vector<FaultType> suspects;
+  // Every candidate tried, in the order tried; the families, band, kurtogram and SES below are
+  // the deciding one's.
+  std::vector<DiagnosisCandidate> candidates;
   std::vector<FaultFamily> families;  // all four, largest score first
   DemodulationBand band;
   Kurtogram kurtogram;             // of the prewhitened record
@@ -100,7 +134,8 @@ struct Diagnosis {
   // With the spec's geometry: the race spall's length from its entry and exit events, or why not.
   std::optional<SpallSizeEstimate> spall_size;
 
-  // The families that stand clear (FamilyStatus::kClear), largest score first.
+  // The families that stand clear (FamilyStatus::kClear), largest score first; empty unless the
+  // verdict is a fault.
   std::vector<FaultFamily> Faults() const;
 };
 

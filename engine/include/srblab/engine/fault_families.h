@@ -7,8 +7,9 @@
 //   outer race        harmonics of BPFO;
 //   inner race        harmonics of BPFI with sidebands at ± f_R (the defect turns through the
 //                     load zone once per shaft turn);
-//   rolling element   harmonics of 2 × BSF (the defect strikes both races each spin) with
-//                     sidebands at ± FTF (the cage carries it through the load zone);
+//   rolling element   harmonics of 2 × BSF (the defect strikes both races each spin) or of BSF
+//                     (one race's strikes dominate, §3.3), with sidebands at ± FTF and lines at
+//                     FTF itself (the cage carries the defect through the load zone);
 //   cage              harmonics of FTF.
 // Rolling elements slip, so the lines sit up to a few per cent off the kinematic values: each
 // family's fundamental is searched within ± slip_band of its kinematic value, as the one
@@ -22,6 +23,9 @@
 // method (−2 Σ ln p ~ χ² with 2 × lines degrees of freedom) and Bonferroni-corrected for the
 // number of independent fundamentals tried; its score is −log10 of that probability. Lines of
 // the shaft (f_R harmonics) and lines already explained by a stronger fault are taken out first.
+// A diagnosis that fits several candidate spectra (prewhitenings × bands) and keeps the best
+// multiplies every family's probability by their number (FamilyFitOptions::candidates), so the
+// score stays a false-alarm probability of the whole search (Bonferroni).
 #pragma once
 
 #include <limits>
@@ -74,6 +78,11 @@ struct FaultFamily {
   double modulation_hz = 0;  // sideband spacing: f_R (inner race), FTF (rolling element), else 0
   std::vector<FamilyLine> harmonics;  // the harmonics found (false alarm under the line test)
   std::vector<FamilyLine> sidebands;  // the sidebands found
+  // Rolling element: the lines found at k · FTF (k = 1 .. kFtfSupportLines, FTF scaled by the
+  // family's slip), the cage's modulation of the defect, counted as its evidence.
+  std::vector<FamilyLine> ftf_lines;
+  // Rolling element: the comb's fundamental in BSFs, 1 (BSF) or 2 (2 × BSF); else 0.
+  int bsf_multiple = 0;
   int harmonics_tested = 0;           // orders that fit under the analysed range
   double score = 0;                   // −log10 of the family's false-alarm probability
   FamilyStatus status = FamilyStatus::kUntestable;
@@ -85,7 +94,13 @@ struct FamilyFitOptions {
   // Highest frequency where lines can appear: the demodulation band's width (the SES of a band
   // B wide holds nothing above B), in Hz.
   double max_frequency_hz = std::numeric_limits<double>::infinity();
+  // Candidate spectra the caller fits and keeps the best of (≥ 1): each family's false-alarm
+  // probability is multiplied by it (Bonferroni), so is the line threshold.
+  double candidates = 1;
 };
+
+// FTF lines (k · FTF, k = 1 .. this) scored as a rolling element family's supporting evidence.
+inline constexpr int kFtfSupportLines = 3;
 
 struct FamilyFit {
   double shaft_hz = 0;     // f_R fitted on the SES's shaft harmonics; the nominal one if none
@@ -100,8 +115,12 @@ struct FamilyFit {
 // elements). Families are taken in order of score; each that stands clear explains its lines
 // (harmonics, and shaft and rolling-element-rate sideband combs) before the rest are fitted
 // again; cage lines that come after a clear race or rolling-element fault are its modulation.
+// The rolling element family is the best of four hypotheses, each scored with 4 × its trials:
+// a comb of BSF or of 2 × BSF, each with or without its FTF lines. A cage family that stands
+// clear beside a clear race or rolling element fault is that fault's modulation.
 // @throws std::invalid_argument for a spectrum without bins or resolution, frequencies that are
-//   not all positive and finite, a slip_band outside [0, 0.2] or max_harmonics outside 1..50.
+//   not all positive and finite, a slip_band outside [0, 0.2], max_harmonics outside 1..50 or
+//   candidates under 1.
 FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies& f,
                            const FamilyFitOptions& options = {});
 

@@ -53,7 +53,7 @@ struct SignalAnalysisSpec {
   // The diagnosis (diagnosis.h): demodulation band override (else the kurtogram's), the
   // prewhitening, and the slip band searched around each kinematic fundamental (a fraction).
   std::optional<FrequencyBand> band;
-  Prewhitening prewhitening = Prewhitening::kCepstral;
+  std::optional<Prewhitening> prewhitening;  // empty: every prewhitening is a candidate
   double slip_band = 0.03;
   // The shaft's angle θ(t_i) at every sample (rad), for order tracking (diagnosis.h); empty:
   // none. Given, the inner ring's speed is the record's mean, (θ_end − θ_0) / T, relative to
