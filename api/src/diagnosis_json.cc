@@ -33,7 +33,7 @@ json FamilyToJson(const engine::FaultFamily& f) {
   json harmonics = json::array(), sidebands = json::array();
   for (const engine::FamilyLine& l : f.harmonics) harmonics.push_back(LineToJson(l, false));
   for (const engine::FamilyLine& l : f.sidebands) sidebands.push_back(LineToJson(l, true));
-  return {{"type", engine::ToString(f.type)},
+  json out = {{"type", engine::ToString(f.type)},
           {"status", engine::ToString(f.status)},
           {"kinematic_hz", f.kinematic_hz},
           {"found_hz", f.found_hz},
@@ -43,6 +43,27 @@ json FamilyToJson(const engine::FaultFamily& f) {
           {"harmonics", harmonics},
           {"sidebands", sidebands},
           {"score", f.score}};
+  if (f.type == engine::FaultType::kRollingElement) {
+    // Which comb (BSF or 2 × BSF) and the FTF lines counted with it.
+    json ftf = json::array();
+    for (const engine::FamilyLine& l : f.ftf_lines) ftf.push_back(LineToJson(l, false));
+    out["bsf_multiple"] = f.bsf_multiple;
+    out["ftf_lines"] = ftf;
+  }
+  return out;
+}
+
+// One candidate analysis: {"prewhitening", "band_hz", "best_family", "status", "score",
+// "decided"}.
+json CandidateToJson(const engine::DiagnosisCandidate& c) {
+  json out = {{"prewhitening", engine::ToString(c.prewhitening)},
+              {"band_hz", {c.band.low_hz, c.band.high_hz}},
+              {"best_family", engine::ToString(c.best_family)},
+              {"status", engine::ToString(c.best_status)},
+              {"score", c.best_score},
+              {"decided", c.decided}};
+  if (c.prewhitening == engine::Prewhitening::kAutoregressive) out["ar_order"] = c.ar_order;
+  return out;
 }
 
 // Labels of a family's lines as the peak labeller writes them ("BPFO", "2xBPFO", "BPFI+fR").
@@ -172,7 +193,12 @@ json DiagnosisToJson(const engine::Diagnosis& d, double slip_band) {
   json faults = json::array(), families = json::array();
   for (const engine::FaultFamily& f : d.Faults()) faults.push_back(FamilyToJson(f));
   for (const engine::FaultFamily& f : d.families) families.push_back(FamilyToJson(f));
+  json suspects = json::array(), candidates = json::array();
+  for (engine::FaultType t : d.suspects) suspects.push_back(engine::ToString(t));
+  for (const engine::DiagnosisCandidate& c : d.candidates) candidates.push_back(CandidateToJson(c));
   json out = {{"verdict", engine::ToString(d.verdict)},
+              {"suspects", suspects},
+              {"candidates", candidates},
               {"summary", d.summary},
               {"faults", faults},
               {"families", families},
@@ -187,7 +213,9 @@ json DiagnosisToJson(const engine::Diagnosis& d, double slip_band) {
               {"slip_band_percent", units::FractionToPercent(slip_band)},
               {"thresholds",
                {{"family_score", engine::kFamilyScoreThreshold},
-                {"line_false_alarm", engine::kLineFalseAlarm}}}};
+                {"line_false_alarm", engine::kLineFalseAlarm},
+                {"competing_score_ratio", engine::kCompetingScoreRatio},
+                {"supporting_score", engine::kSupportingScore}}}};
   if (d.prewhitening == engine::Prewhitening::kAutoregressive) out["ar_order"] = d.ar_order;
   if (d.spall_size) out["spall_size"] = SpallSizeToJson(*d.spall_size);
   return out;

@@ -34,22 +34,26 @@ constexpr engine::Prewhitening kPrewhitenings[] = {engine::Prewhitening::kNone,
                                                    engine::Prewhitening::kCepstral,
                                                    engine::Prewhitening::kAutoregressive};
 
+// "auto": every prewhitening is a candidate (DiagnosisSpec::prewhitening empty).
+constexpr const char* kAllPrewhitenings = "auto";
+
 json PrewhiteningFieldSchema() {
-  json names = json::array();
+  json names = json::array({kAllPrewhitenings});
   for (engine::Prewhitening p : kPrewhitenings) names.push_back(engine::ToString(p));
   return {{"type", "string"},
           {"enum", names},
-          {"default", engine::ToString(engine::Prewhitening::kCepstral)},
+          {"default", kAllPrewhitenings},
           {"description",
-           "prewhitening before the kurtogram: cepstral (unit-magnitude spectrum), "
-           "autoregressive (linear prediction error) or none"}};
+           "prewhitening before the kurtogram: auto (cepstral, autoregressive and none are all "
+           "tried, the scores corrected for the candidates), or only cepstral (unit-magnitude "
+           "spectrum), autoregressive (linear prediction error) or none"}};
 }
 
-engine::Prewhitening PrewhiteningFromJson(const json& request) {
+std::optional<engine::Prewhitening> PrewhiteningFromJson(const json& request) {
   for (engine::Prewhitening p : kPrewhitenings) {
     if (request["prewhitening"] == engine::ToString(p)) return p;
   }
-  return engine::Prewhitening::kCepstral;
+  return std::nullopt;
 }
 
 json DiagnoseSchema() {

@@ -388,7 +388,10 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
     const CandidateFit& c = fits[i];
     const FaultFamily& best = c.fit.families.front();
     d.candidates.push_back({pre[c.pre].prewhitening, pre[c.pre].ar_order, c.band, best.type,
-                            best.status, best.score, i == j.decided});
+                            best.status, best.score, {}, i == j.decided});
+    for (const FaultFamily& f : c.fit.families) {
+      d.candidates.back().family_scores[static_cast<size_t>(f.type)] = f.score;
+    }
   }
   CandidateFit& chosen = fits[j.decided];
   Preprocessed& p = pre[chosen.pre];

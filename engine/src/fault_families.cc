@@ -131,11 +131,19 @@ class Fitter {
     background_.assign(last_ + 2, 0.0);
     r_.assign(last_ + 2, 0.0);
     claimed_.assign(last_ + 2, false);
+    // The window [max(1, k − w), min(n, k + w + 1)) kept sorted as it slides: each step drops
+    // and adds at most one bin (a binary search and a short move), not a fresh selection.
     std::vector<double> window;
+    int begin = 1, end = 1;
     for (int k = 1; k <= last_ + 1; ++k) {
-      window.assign(a_.begin() + std::max(1, k - kBackgroundHalfWidthBins),
-                    a_.begin() + std::min(n, k + kBackgroundHalfWidthBins + 1));
-      std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+      const int new_begin = std::max(1, k - kBackgroundHalfWidthBins);
+      const int new_end = std::min(n, k + kBackgroundHalfWidthBins + 1);
+      for (; end < new_end; ++end) {
+        window.insert(std::upper_bound(window.begin(), window.end(), a_[end]), a_[end]);
+      }
+      for (; begin < new_begin; ++begin) {
+        window.erase(std::lower_bound(window.begin(), window.end(), a_[begin]));
+      }
       background_[k] = window[window.size() / 2];
       const double ratio = background_[k] > 0 ? a_[k] / background_[k] : 0.0;
       r_[k] = kLn2 * ratio * ratio;
@@ -471,10 +479,15 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
           fitter.FitFamily(spec.kinematic_hz, spec.modulation_hz, options.max_harmonics, s));
       fits.push_back(MakeFamily(fitter, spec, raw.back()));
     }
+    // A family that stands clear explains its lines before one that does not, however high
+    // that one's score: a comb's lines are a fault's before they are a partial pattern's (a
+    // rolling element family on the cage-rate comb is an outer race's N · FTF pattern).
     const size_t top =
         static_cast<size_t>(std::max_element(fits.begin(), fits.end(),
                                              [](const FaultFamily& x, const FaultFamily& y) {
-                                               return x.score < y.score;
+                                               const bool cx = x.status == FamilyStatus::kClear;
+                                               const bool cy = y.status == FamilyStatus::kClear;
+                                               return cx != cy ? cy : x.score < y.score;
                                              }) -
                             fits.begin());
     FaultFamily& best = fits[top];

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -48,8 +49,9 @@ CharacteristicFrequencies Skf6205(double rpm) {
           .bsf_hz = 4.7135 / 2 * fr};
 }
 
+// Without a prewhitening: the default, every prewhitening a candidate.
 Diagnosis Diagnose(std::vector<double> x, double fs, const CharacteristicFrequencies& f,
-                   Prewhitening prewhitening = Prewhitening::kCepstral) {
+                   std::optional<Prewhitening> prewhitening = std::nullopt) {
   DiagnosisSpec spec;
   spec.signal = std::move(x);
   spec.sample_rate = fs;
@@ -65,14 +67,19 @@ const FaultFamily& Family(const Diagnosis& d, FaultType type) {
   throw std::logic_error("family missing");
 }
 
-// Never "healthy" where a family stands clear; the verdict is the top clear family.
+// A fault verdict is the top clear family; never "healthy" where a family stands clear in the
+// deciding candidate; an inconclusive verdict names no fault.
 void ExpectConsistent(const Diagnosis& d) {
   ASSERT_EQ(d.families.size(), 4u);
   const std::vector<FaultFamily> faults = d.Faults();
-  if (!faults.empty()) {
-    EXPECT_STREQ(ToString(d.verdict), ToString(faults.front().type));
+  if (d.verdict == Verdict::kHealthy || d.verdict == Verdict::kInconclusive) {
+    EXPECT_TRUE(faults.empty());
   } else {
-    EXPECT_NE(d.verdict, Verdict::kOuterRace);
+    ASSERT_FALSE(faults.empty());
+    EXPECT_STREQ(ToString(d.verdict), ToString(faults.front().type));
+  }
+  if (d.verdict == Verdict::kHealthy) {
+    for (const FaultFamily& f : d.families) EXPECT_NE(f.status, FamilyStatus::kClear);
   }
   for (size_t i = 1; i < d.families.size(); ++i) {
     EXPECT_GE(d.families[i - 1].score, d.families[i].score);
@@ -227,27 +234,7 @@ TEST(DiagnoseSynthetic, SlippedCageImpulsesGiveCage) {
   EXPECT_EQ(d.Faults().size(), 1u) << d.summary;
 }
 
-// Two faults at once, each its own impulse train at SNR −5 dB (together about −7 dB for each
-// against both noises): both stand clear. (At −10 dB each, cepstral prewhitening loses them:
-// it gives the noise-only bins of the band the weight of the resonance's, see DIAGNOSIS.md.)
-TEST(DiagnoseSynthetic, OuterAndInnerRaceFaultsTogetherAreBothReported) {
-  const CharacteristicFrequencies f = Skf6205(1797);
-  const double outer = f.bpfo_hz * 0.99, inner = f.bpfi_hz * 1.005;
-  std::vector<double> x = FaultRecord(outer, 0, 15, -5);
-  const std::vector<double> y = FaultRecord(inner, f.shaft_hz, 16, -5);
-  for (size_t i = 0; i < x.size(); ++i) x[i] += 0.7 * y[i];
-  const Diagnosis d = Diagnose(x, kFs, f);
-  ExpectConsistent(d);
-  const std::vector<FaultFamily> faults = d.Faults();
-  ASSERT_EQ(faults.size(), 2u) << d.summary;
-  const bool outer_first = faults[0].type == FaultType::kOuterRace;
-  const FaultFamily& o = faults[outer_first ? 0 : 1];
-  const FaultFamily& i = faults[outer_first ? 1 : 0];
-  EXPECT_EQ(o.type, FaultType::kOuterRace);
-  EXPECT_EQ(i.type, FaultType::kInnerRace);
-  EXPECT_NEAR(o.found_hz, outer, outer * kSyntheticFoundTolerance);
-  EXPECT_NEAR(i.found_hz, inner, inner * kSyntheticFoundTolerance);
-}
+// Two faults at once: tests/engine/diagnosis_candidates_test.cc (inconclusive, naming both).
 
 // Noise, a resonance-coloured noise and five shaft harmonics: nothing repeats at a fault rate.
 // With a family false alarm of 1e-3 (kFamilyScoreThreshold) over four families, ten seeds
@@ -268,7 +255,9 @@ TEST(DiagnoseSynthetic, NoisePlusShaftHarmonicsIsHealthy) {
       for (int k = 1; k <= 5; ++k)
         x[i] += 3.0 / k * std::sin(2 * pi * k * f.shaft_hz * i / kFs + k);
     }
-    for (Prewhitening p : {Prewhitening::kNone, Prewhitening::kCepstral}) {
+    for (std::optional<Prewhitening> p :
+         {std::optional<Prewhitening>{Prewhitening::kNone},
+          std::optional<Prewhitening>{Prewhitening::kCepstral}, std::optional<Prewhitening>{}}) {
       const Diagnosis d = Diagnose(x, kFs, f, p);
       ExpectConsistent(d);
       EXPECT_EQ(d.verdict, Verdict::kHealthy) << "seed " << seed << ": " << d.summary;

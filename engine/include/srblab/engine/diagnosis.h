@@ -15,6 +15,7 @@
 //      orders, and the verdict from it (docs/SIGNALS.md §2).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -110,6 +111,8 @@ struct DiagnosisCandidate {
   FaultType best_family = FaultType::kOuterRace;  // its family of largest score
   FamilyStatus best_status = FamilyStatus::kUntestable;
   double best_score = 0;  // that family's score, corrected for the candidates tried
+  // Every family's score here (corrected), indexed by FaultType.
+  std::array<double, 4> family_scores{};
   bool decided = false;   // the candidate whose evidence the verdict and families are
 };
 

@@ -28,9 +28,15 @@ enum class SpallSizeRefusal {
   kVaryingSpeed,       // order tracked: Δt changes with the speed (not sized here)
   kEventsNotResolved,  // the band's envelope pulse is as wide as half the fault period
   kNoDoubleEvent,      // no second event stands above the autocorrelation's background
+  kWithinRinging,      // the second event lies within kMinPulsesApart envelope pulses of the
+                       // first: it cannot be told from the band's own ringing, and the length
+                       // it implies is under what the band resolves
+  kPeriodicLag,        // the lag repeats (a peak near twice it as strong): two resonances
+                       // beating in the band, not an entry and an exit
 };
 
-// "", "no_race_fault", "varying_speed", "events_not_resolved", "no_double_event".
+// "", "no_race_fault", "varying_speed", "events_not_resolved", "no_double_event",
+// "within_ringing", "periodic_lag".
 const char* ToString(SpallSizeRefusal refusal);
 
 // The weaker event's share of the pair's correlation that counts as a visible double event:
@@ -38,6 +44,14 @@ const char* ToString(SpallSizeRefusal refusal);
 // weaker event of ~1/20 of the stronger's amplitude, well above the noise's lags
 // (~1/√(record / pulse) of the zero lag).
 inline constexpr double kMinPairCorrelation = 0.05;
+// Entry and exit must lie at least this many envelope pulses apart (the pulse: the lag of the
+// autocorrelation's first minimum, ~1/B): each event's envelope is a pulse that long, so two
+// events closer than two of them overlap, and a peak there is the ringing's own shape.
+inline constexpr double kMinPulsesApart = 2;
+// A peak within ± this fraction of twice the pair's lag, at least kPeriodicLagShare of the
+// pair's height above the background, makes the lag periodic: beats, not a pair of events.
+inline constexpr double kPeriodicLagTolerance = 0.1;
+inline constexpr double kPeriodicLagShare = 0.5;
 
 struct SpallSizeEstimate {
   SpallSizeRefusal refusal = SpallSizeRefusal::kNoRaceFault;

@@ -1,0 +1,329 @@
+// The diagnosis over candidates (diagnosis.h): every prewhitening and several kurtogram bands,
+// the scores corrected for their number; rolling element faults at BSF and 2 × BSF with FTF
+// modulation; cage only with nothing behind its lines; inconclusive when parts compete; the
+// false-alarm rate of the whole search; and the development set of measured records
+// (tests/testdata/measured/cwru12k/).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "srblab/engine/diagnosis.h"
+
+namespace srblab::engine {
+namespace {
+
+using std::numbers::pi;
+
+// SKF 6205-2RS JEM from the multiples of f_R the CWRU data center publishes (2 × BSF = 4.7135).
+CharacteristicFrequencies Skf6205(double rpm) {
+  const double fr = rpm / 60;
+  return {.shaft_hz = fr,
+          .ftf_hz = 0.39828 * fr,
+          .bpfo_hz = 3.5848 * fr,
+          .bpfi_hz = 5.4152 * fr,
+          .bsf_hz = 4.7135 / 2 * fr};
+}
+
+Diagnosis Diagnose(std::vector<double> x, double fs, const CharacteristicFrequencies& f) {
+  DiagnosisSpec spec;
+  spec.signal = std::move(x);
+  spec.sample_rate = fs;
+  spec.frequencies = f;
+  return DiagnoseSignal(spec);
+}
+
+const FaultFamily& Family(const Diagnosis& d, FaultType type) {
+  for (const FaultFamily& f : d.families) {
+    if (f.type == type) return f;
+  }
+  throw std::logic_error("family missing");
+}
+
+bool IsFault(Verdict v) { return v != Verdict::kHealthy && v != Verdict::kInconclusive; }
+
+constexpr double kFs = 12000;
+constexpr double kRpm = 1797;
+constexpr double kSnrDb = -10;  // noise power 10 × the impulses'
+
+// Impulses at rate_hz (jitter 0.5 % of a period) ringing a 2.8 kHz mode (ζ = 0.05), amplitude
+// 1 + 0.8 cos(2π modulation_hz t) (0: none), white noise at snr_db and three shaft harmonics
+// as strong as the impulses; n samples at kFs.
+std::vector<double> ImpulseRecord(double rate_hz, double modulation_hz, unsigned seed, int n,
+                                  double snr_db = kSnrDb) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> x(n, 0.0);
+  const double wn = 2 * pi * 2800, zeta = 0.05, wd = wn * std::sqrt(1 - zeta * zeta);
+  const int ring = static_cast<int>(8 / (zeta * wn) * kFs);
+  for (double t0 = 0.01; t0 < n / kFs; t0 += (1 + 0.005 * normal(rng)) / rate_hz) {
+    const int i0 = static_cast<int>(t0 * kFs);
+    const double a = modulation_hz > 0 ? 1 + 0.8 * std::cos(2 * pi * modulation_hz * t0) : 1;
+    for (int j = 0; j < ring && i0 + j < n; ++j) {
+      x[i0 + j] += a * std::exp(-zeta * wn * j / kFs) * std::sin(wd * j / kFs);
+    }
+  }
+  double power = 0;
+  for (double v : x) power += v * v / n;
+  const double noise = std::sqrt(power * std::pow(10, -snr_db / 10));
+  for (int i = 0; i < n; ++i) {
+    x[i] += noise * normal(rng);
+    for (int k = 1; k <= 3; ++k) {
+      x[i] += std::sqrt(power) * std::sin(2 * pi * k * (kRpm / 60) * i / kFs + k);
+    }
+  }
+  return x;
+}
+
+// White noise through a 2.5 kHz resonance plus white noise and five shaft harmonics: nothing
+// repeats at a fault rate.
+std::vector<double> NoiseAndShaft(unsigned seed, int n) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::vector<double> x(n);
+  double y1 = 0, y2 = 0;
+  const double r = 0.98, c = 2 * r * std::cos(2 * pi * 2500 / kFs);
+  for (int i = 0; i < n; ++i) {
+    const double y = 0.2 * normal(rng) + c * y1 - r * r * y2;
+    y2 = y1;
+    y1 = y;
+    x[i] = y + normal(rng);
+    for (int k = 1; k <= 5; ++k) x[i] += 3.0 / k * std::sin(2 * pi * k * (kRpm / 60) * i / kFs + k);
+  }
+  return x;
+}
+
+constexpr int kTenSeconds = 120000;
+
+TEST(DiagnoseCandidates, EveryPrewhiteningAndSeveralBandsAreTriedAndOneDecides) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  const Diagnosis d = Diagnose(ImpulseRecord(f.bpfo_hz, 0, 21, kTenSeconds), kFs, f);
+  EXPECT_EQ(d.verdict, Verdict::kOuterRace) << d.summary;
+  ASSERT_GE(d.candidates.size(), 3u);
+  ASSERT_LE(d.candidates.size(), 3u * kCandidateBandsPerPrewhitening);
+  int decided = 0, kinds = 0;
+  for (Prewhitening p : {Prewhitening::kCepstral, Prewhitening::kAutoregressive,
+                         Prewhitening::kNone}) {
+    bool seen = false;
+    for (const DiagnosisCandidate& c : d.candidates) seen |= c.prewhitening == p;
+    kinds += seen;
+  }
+  EXPECT_EQ(kinds, 3);
+  for (const DiagnosisCandidate& c : d.candidates) {
+    decided += c.decided;
+    if (c.decided) {
+      EXPECT_EQ(c.prewhitening, d.prewhitening);
+      EXPECT_DOUBLE_EQ(c.band.low_hz, d.band.low_hz);
+      EXPECT_DOUBLE_EQ(c.best_score, d.families.front().score);
+    }
+  }
+  EXPECT_EQ(decided, 1);
+  EXPECT_NE(d.summary.find("candidates tried"), std::string::npos) << d.summary;
+}
+
+// The overrides still hold: one prewhitening and one band give one candidate, uncorrected.
+TEST(DiagnoseCandidates, APrewhiteningAndABandGiveOneCandidate) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  DiagnosisSpec spec;
+  spec.signal = ImpulseRecord(f.bpfo_hz, 0, 22, kTenSeconds);
+  spec.sample_rate = kFs;
+  spec.frequencies = f;
+  spec.prewhitening = Prewhitening::kCepstral;
+  spec.band = FrequencyBand{2000, 3600};
+  const Diagnosis one = DiagnoseSignal(spec);
+  ASSERT_EQ(one.candidates.size(), 1u);
+  EXPECT_EQ(one.prewhitening, Prewhitening::kCepstral);
+  spec.prewhitening.reset();
+  const Diagnosis three = DiagnoseSignal(spec);  // the band with each prewhitening
+  ASSERT_EQ(three.candidates.size(), 3u);
+  // The same candidate's score, corrected for three candidates: log10(3) lower (Bonferroni).
+  for (const DiagnosisCandidate& c : three.candidates) {
+    if (c.prewhitening != Prewhitening::kCepstral) continue;
+    const size_t outer = static_cast<size_t>(FaultType::kOuterRace);
+    EXPECT_NEAR(c.family_scores[outer], one.candidates[0].family_scores[outer] - std::log10(3.0),
+                1e-9);
+  }
+}
+
+// A ball defect strikes one race per spin (BSF) or both (2 × BSF); the cage carries it through
+// the load zone (FTF modulation). Either comb, slipped, is a rolling element fault.
+TEST(DiagnoseCandidates, ABallDefectsImpulsesModulatedAtFtfGiveRollingElement) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  for (int multiple : {1, 2}) {
+    SCOPED_TRACE(multiple);
+    const double rate = multiple * f.bsf_hz * 0.99;
+    const Diagnosis d = Diagnose(ImpulseRecord(rate, f.ftf_hz, 30 + multiple, kTenSeconds), kFs, f);
+    EXPECT_EQ(d.verdict, Verdict::kRollingElement) << d.summary;
+    const FaultFamily& ball = Family(d, FaultType::kRollingElement);
+    EXPECT_EQ(ball.bsf_multiple, multiple);
+    EXPECT_NEAR(ball.found_hz, rate, rate * 5e-4);  // half a bin at ~70 Hz
+    EXPECT_FALSE(ball.sidebands.empty() && ball.ftf_lines.empty());
+    EXPECT_TRUE(d.suspects.empty());
+  }
+}
+
+// A band of noise whose power swings at FTF (1 + 0.8 cos 2π FTF t): its squared envelope holds
+// FTF and 2 FTF and nothing at BSF, BPFO or BPFI. That is a cage's own signature.
+TEST(DiagnoseCandidates, APureFtfModulationWithNoRollingElementFamilyIsCage) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  std::mt19937 rng(41);
+  std::normal_distribution<double> normal;
+  std::vector<double> x(kTenSeconds);
+  double y1 = 0, y2 = 0;
+  const double r = 0.995, c = 2 * r * std::cos(2 * pi * 3000 / kFs);
+  for (int i = 0; i < kTenSeconds; ++i) {
+    const double y = normal(rng) + c * y1 - r * r * y2;
+    y2 = y1;
+    y1 = y;
+    x[i] = (1 + 0.8 * std::cos(2 * pi * f.ftf_hz * i / kFs)) * y + 5 * normal(rng);
+  }
+  const Diagnosis d = Diagnose(x, kFs, f);
+  EXPECT_EQ(d.verdict, Verdict::kCage) << d.summary;
+  EXPECT_LT(Family(d, FaultType::kRollingElement).score, kSupportingScore) << d.summary;
+}
+
+// Cage lines with a rolling element family behind them are its modulation: never `cage`.
+TEST(DiagnoseCandidates, FtfLinesWithARollingElementFamilyBehindThemAreNotCage) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  // A weak 2 × BSF train (−18 dB) under a strong FTF modulation of the same resonance.
+  std::vector<double> x = ImpulseRecord(2 * f.bsf_hz, f.ftf_hz, 42, kTenSeconds, -18);
+  const Diagnosis d = Diagnose(x, kFs, f);
+  EXPECT_NE(d.verdict, Verdict::kCage) << d.summary;
+  EXPECT_TRUE(d.verdict == Verdict::kRollingElement ||
+              (d.verdict == Verdict::kInconclusive && !d.suspects.empty() &&
+               d.suspects.front() == FaultType::kRollingElement))
+      << d.summary;
+}
+
+TEST(DiagnoseCandidates, NoisePlusShaftHarmonicsIsHealthyWithEveryCandidate) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Diagnosis d = Diagnose(NoiseAndShaft(seed, kTenSeconds), kFs, f);
+    EXPECT_EQ(d.verdict, Verdict::kHealthy) << "seed " << seed << ": " << d.summary;
+    EXPECT_EQ(d.candidates.size(), 3u * kCandidateBandsPerPrewhitening);
+  }
+}
+
+// Outer and inner race impulse trains of equal strength: both families stand clear with scores
+// within a factor 2 of each other, so the verdict names neither alone.
+TEST(DiagnoseCandidates, TwoCompetingFamiliesGiveInconclusiveNamingBoth) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  std::vector<double> x = ImpulseRecord(f.bpfo_hz * 0.99, 0, 15, kTenSeconds, -5);
+  const std::vector<double> y = ImpulseRecord(f.bpfi_hz * 1.005, f.shaft_hz, 16, kTenSeconds, -5);
+  for (size_t i = 0; i < x.size(); ++i) x[i] += 0.7 * y[i];
+  const Diagnosis d = Diagnose(x, kFs, f);
+  ASSERT_EQ(d.verdict, Verdict::kInconclusive) << d.summary;
+  ASSERT_EQ(d.suspects.size(), 2u);
+  EXPECT_TRUE((d.suspects[0] == FaultType::kOuterRace && d.suspects[1] == FaultType::kInnerRace) ||
+              (d.suspects[0] == FaultType::kInnerRace && d.suspects[1] == FaultType::kOuterRace));
+  EXPECT_TRUE(d.Faults().empty());  // no part named
+}
+
+// The false-alarm rate of the whole search. 200 seeded records of noise and shaft harmonics
+// (2 s each: 0.5 Hz bins), every candidate tried. A family is significant at p = 1e-3 after the
+// correction, so a fault verdict (four families) has probability ≤ 4e-3 a record: at most 3 of
+// 200 (the binomial's 99 % point for 4e-3 is 3). And where it can fail: each family's score over
+// all candidates reaches 1 (p = 0.1) in at most 10 % of the records, within the binomial's
+// 3 σ = 3 √(0.1 · 0.9 / 200) = 6.4 % (without the correction the best of 9 candidates would
+// reach it in up to 1 − 0.9⁹ = 61 %).
+TEST(DiagnoseCandidates, FalseAlarmsStayCalibratedWhenEveryCandidateIsTried) {
+  const CharacteristicFrequencies f = Skf6205(kRpm);
+  constexpr int kRecords = 200, kTwoSeconds = 24000;
+  int faults = 0;
+  std::array<int, 4> at_one{};
+  for (int seed = 1; seed <= kRecords; ++seed) {
+    const Diagnosis d = Diagnose(NoiseAndShaft(1000 + seed, kTwoSeconds), kFs, f);
+    faults += IsFault(d.verdict);
+    std::array<double, 4> best{-1e9, -1e9, -1e9, -1e9};
+    for (const DiagnosisCandidate& c : d.candidates) {
+      for (size_t t = 0; t < 4; ++t) best[t] = std::max(best[t], c.family_scores[t]);
+    }
+    for (size_t t = 0; t < 4; ++t) at_one[t] += best[t] >= 1;
+  }
+  EXPECT_LE(faults, 3);
+  const double bound = 0.1 + 3 * std::sqrt(0.1 * 0.9 / kRecords);
+  for (size_t t = 0; t < 4; ++t) {
+    EXPECT_LE(at_one[t], bound * kRecords) << ToString(static_cast<FaultType>(t));
+  }
+}
+
+// The 32-bit float mono WAV files of the development set (RIFF, "fmt " format 3, "data").
+std::vector<double> ReadFloatWav(const std::string& path, double* rate) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 12 || bytes.compare(0, 4, "RIFF") != 0) return {};
+  std::vector<double> x;
+  for (size_t at = 12; at + 8 <= bytes.size();) {
+    std::uint32_t size = 0;
+    std::memcpy(&size, bytes.data() + at + 4, 4);
+    const std::string id = bytes.substr(at, 4);
+    if (id == "fmt ") {
+      std::uint32_t sr = 0;
+      std::memcpy(&sr, bytes.data() + at + 12, 4);
+      *rate = sr;
+    } else if (id == "data") {
+      for (size_t i = 0; i + 4 <= size && at + 8 + i + 4 <= bytes.size(); i += 4) {
+        float v = 0;
+        std::memcpy(&v, bytes.data() + at + 8 + i, 4);
+        x.push_back(v);
+      }
+    }
+    at += 8 + size + (size & 1);
+  }
+  return x;
+}
+
+// Right verdicts on the development set when this test was written (docs/DIAGNOSIS.md's table):
+// a floor that a change of the method must not go under without saying so.
+constexpr int kDevelopmentRaceRight = 14;
+constexpr int kDevelopmentBallRight = 2;
+
+// The development set: each record's verdict with the defaults. A regression guard, not a
+// tuning target (the thresholds are statistical, fault_families.h and diagnosis.h): no verdict
+// names the wrong part, and at least the share right when this test was written stays right.
+TEST(DiagnoseDevelopmentSet, NoVerdictNamesTheWrongPartAndTheRightShareHolds) {
+  std::ifstream index(std::string(SRBLAB_TESTDATA_DIR) + "/measured/cwru12k/index.csv");
+  std::string line;
+  std::getline(index, line);
+  int records = 0, race = 0, race_right = 0, ball = 0, ball_right = 0, wrong_part = 0;
+  while (std::getline(index, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> c;
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ASSERT_GE(c.size(), 6u) << line;
+    double rate = 0;
+    std::vector<double> x =
+        ReadFloatWav(std::string(SRBLAB_TESTDATA_DIR) + "/measured/cwru12k/" + c[0], &rate);
+    ASSERT_GT(x.size(), 100000u) << c[0];
+    ASSERT_EQ(rate, 12000) << c[0];
+    const Diagnosis d = Diagnose(std::move(x), rate, Skf6205(std::stod(c[5])));
+    const std::string verdict = ToString(d.verdict), truth = c[1];
+    ++records;
+    if (IsFault(d.verdict) && verdict != truth) {
+      ++wrong_part;
+      ADD_FAILURE() << c[0] << " (" << truth << ") named " << verdict << ": " << d.summary;
+    }
+    if (truth == "rolling_element") {
+      ++ball;
+      ball_right += verdict == truth;
+    } else {
+      ++race;
+      race_right += verdict == truth;
+    }
+  }
+  EXPECT_EQ(records, 30);
+  EXPECT_EQ(race, 22);
+  EXPECT_EQ(wrong_part, 0);
+  EXPECT_GE(race_right, kDevelopmentRaceRight) << race_right << " of " << race;
+  EXPECT_GE(ball_right, kDevelopmentBallRight) << ball_right << " of " << ball;
+}
+
+}  // namespace
+}  // namespace srblab::engine
