@@ -196,6 +196,7 @@ int main(int argc, char** argv) {
                 r.truth.c_str(), verdict.c_str(), dt * 1e3, size_words.c_str());
     if (verbose) {
       std::printf("    %s\n", d.summary.c_str());
+      if (d.spall_size) std::printf("    spall size: %s\n", d.spall_size->reason.c_str());
       for (const FaultFamily& f : d.families) {
         std::printf("    family %-16s %-10s score %8.2f found %.2f:", ToString(f.type),
                     ToString(f.status), f.score, f.found_hz);

@@ -411,8 +411,11 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
     d.summary = d.orders->summary;
   }
   if (spec.geometry) {
-    d.spall_size =
-        internal::EstimateSpallSize(p.x, chosen.lo, chosen.hi, d, *spec.geometry, tracked);
+    // Events are timed in the deciding prewhitening's most impulsive band (its first), whichever
+    // band's SES decided the verdict.
+    int lo = chosen.lo, hi = chosen.hi;
+    internal::BandBins(p.x, p.bands.front().low_hz, p.bands.front().high_hz, &lo, &hi);
+    d.spall_size = internal::EstimateSpallSize(p.x, lo, hi, d, *spec.geometry, tracked);
   }
   return d;
 }

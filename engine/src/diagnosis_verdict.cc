@@ -106,7 +106,9 @@ Judgement Judge(const std::vector<const std::vector<FaultFamily>*>& candidates) 
     const Claim& top = clear.front();
     j.decided = top.candidate;
     if (top.type == FaultType::kCage) {
-      // FTF lines are a cage fault only with no rolling element or race family behind them.
+      // FTF lines are a cage fault only with no rolling element or race family behind them in
+      // any candidate. (One on the cage-rate comb counts too: the record cannot tell the cage's
+      // lines from a ball's, and cage faults are the rarer.)
       const std::vector<Claim> behind = BestPerPart(candidates, [](const FaultFamily& f) {
         return f.type != FaultType::kCage && f.status != FamilyStatus::kUntestable &&
                f.score >= kSupportingScore;
@@ -114,6 +116,7 @@ Judgement Judge(const std::vector<const std::vector<FaultFamily>*>& candidates) 
       if (!behind.empty()) {
         j.verdict = Verdict::kInconclusive;
         for (const Claim& c : behind) j.suspects.push_back(c.type);
+        j.suspects.push_back(FaultType::kCage);
         j.reason = std::string("FTF lines (cage family, score ") + ScoreText(top.score) +
                    ") with a " + Words(behind.front().type) + " family behind them (score " +
                    Hz(behind.front().score) + "): the FTF lines are read as its modulation";

@@ -19,6 +19,9 @@ constexpr int kBackgroundHalfWidthBins = 50;
 // over both with a Hann window.
 constexpr int kLineWindowBins = 1;
 constexpr int kLineWindowSize = 2 * kLineWindowBins + 1;
+// A found line lies within its window (± 1 bin) and the parabola's half bin of where it was looked
+// for: the tolerance of "on a comb".
+constexpr double kOnCombBins = 1.5;
 // A fundamental under 3 bins cannot be told from the SES's 0 Hz lobe (the Hann main lobe is
 // ± 2 bins wide).
 constexpr double kMinFundamentalBins = 3;
@@ -100,13 +103,17 @@ struct FamilySpec {
 // one comb of the cage rate, which a race fault's pattern (BPFO = N · FTF) or the cage make as
 // well, and the record cannot tell them apart (for the CWRU bearing BSF ≈ 5.92 FTF, for the
 // paper's 2 × BSF ≈ 18.97 FTF: a bin or less apart on short records).
-bool OnCageRateComb(const FaultFamily& family, double ftf_hz, double slip_band, double df) {
+// g is the cage comb's own found fundamental when it shows (measured_ftf_hz > 0), else the best
+// case for the cage comb, fundamental / n. A line is on the comb within its search window and
+// the peak's interpolation (1.5 bins).
+bool OnCageRateComb(const FaultFamily& family, double ftf_hz, double measured_ftf_hz,
+                    double slip_band, double df) {
   if (family.harmonics.empty()) return false;
   const double n = std::max(1.0, std::round(family.found_hz / ftf_hz));
-  const double g = family.found_hz / n;
+  const double g = measured_ftf_hz > 0 ? measured_ftf_hz : family.found_hz / n;
   if (std::abs(g / ftf_hz - 1) > slip_band) return false;
   auto on = [&](const FamilyLine& l) {
-    return std::abs(l.frequency_hz - std::round(l.frequency_hz / g) * g) <= df;
+    return std::abs(l.frequency_hz - std::round(l.frequency_hz / g) * g) <= kOnCombBins * df;
   };
   for (const std::vector<FamilyLine>* lines :
        {&family.harmonics, &family.sidebands, &family.ftf_lines}) {
@@ -432,6 +439,8 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
                                        {FaultType::kInnerRace, f.bpfi_hz, fr},
                                        {FaultType::kRollingElement, 2 * f.bsf_hz, f.ftf_hz, 2},
                                        {FaultType::kCage, f.ftf_hz, 0}};
+  // The cage comb's found fundamental once it shows two harmonics (0: not yet).
+  double measured_ftf = 0;
   // The rolling element family: the best-scoring of its hypotheses.
   auto fit_rolling_element = [&](Fit* raw) {
     FaultFamily best_family;
@@ -449,7 +458,11 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
       }
       comb.trials *= kRollingElementHypotheses;
       const double ftf = f.ftf_hz * comb.found_hz / spec.kinematic_hz;
-      for (const Fit& h : {comb, fitter.WithFtfLines(comb, ftf)}) {
+      // The FTF lines count as the family's evidence with or without its comb: they are the
+      // classic sign of a ball defect carried through the load zone (Randall and Antoni 2011,
+      // §3.3); a cage comb that stands clear claims them first.
+      const std::vector<Fit> hypotheses = {comb, fitter.WithFtfLines(comb, ftf)};
+      for (const Fit& h : hypotheses) {
         FaultFamily family = MakeFamily(fitter, spec, h);
         if (first || family.score > best_family.score) {
           best_family = std::move(family);
@@ -459,10 +472,6 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
       }
     }
     // A comb of the cage rate is no rolling element fault's own: weak (inconclusive) at most.
-    if (best_family.status == FamilyStatus::kClear &&
-        OnCageRateComb(best_family, f.ftf_hz, s, fitter.df())) {
-      best_family.status = FamilyStatus::kWeak;
-    }
     return best_family;
   };
   bool any_clear = false;
@@ -478,6 +487,18 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
       raw.push_back(
           fitter.FitFamily(spec.kinematic_hz, spec.modulation_hz, options.max_harmonics, s));
       fits.push_back(MakeFamily(fitter, spec, raw.back()));
+      if (spec.type == FaultType::kCage &&
+          static_cast<int>(fits.back().harmonics.size()) >= kMinClearHarmonics) {
+        measured_ftf = fits.back().found_hz;
+      }
+    }
+    // A comb of the cage rate is no rolling element fault's own: weak (inconclusive) at most.
+    for (FaultFamily& family : fits) {
+      if (family.type != FaultType::kRollingElement) continue;
+      family.cage_rate_comb = OnCageRateComb(family, f.ftf_hz, measured_ftf, s, fitter.df());
+      if (family.status == FamilyStatus::kClear && family.cage_rate_comb) {
+        family.status = FamilyStatus::kWeak;
+      }
     }
     // A family that stands clear explains its lines before one that does not, however high
     // that one's score: a comb's lines are a fault's before they are a partial pattern's (a

@@ -25,8 +25,6 @@ const char* ToString(SpallSizeRefusal refusal) {
       return "no_double_event";
     case SpallSizeRefusal::kWithinRinging:
       return "within_ringing";
-    case SpallSizeRefusal::kPeriodicLag:
-      return "periodic_lag";
   }
   return "unknown";
 }
@@ -115,11 +113,18 @@ SpallSizeEstimate EstimateSpallSize(const HalfSpectrum& x, int lo, int hi, const
   // The diagnosis's band may be too narrow to part the events (its envelope pulse ~ 1/B): widen
   // it about its centre, doubling, up to the whole record's band.
   const int top = static_cast<int>(x.bins.size());
-  for (int width = hi - lo;; width *= 2) {
+  auto band_of = [&](int width, int* a, int* b) {
     const int centre = (lo + hi) / 2;
-    const int a = std::max(1, centre - width / 2), b = std::min(top, a + width);
-    SpallSizeEstimate e = SizeInBand(x, std::max(1, b - width), b, *fault, s);
-    if (e.refusal != SpallSizeRefusal::kEventsNotResolved || width >= top) return e;
+    *a = std::max(1, centre - width / 2);
+    *b = std::min(top, *a + width);
+    *a = std::max(1, *b - width);
+  };
+  for (int width = hi - lo;; width *= 2) {
+    int a = 0, b = 0;
+    band_of(width, &a, &b);
+    SpallSizeEstimate e = SizeInBand(x, a, b, *fault, s);
+    if (e.refusal == SpallSizeRefusal::kEventsNotResolved && width < top) continue;
+    return e;
   }
 }
 
@@ -136,9 +141,7 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
   const double step = x.n / (x.sample_rate * m), width_hz = (hi - lo) * x.sample_rate / x.n;
   // The pair must be shorter than half the period: beyond, it is the next pair's exit-to-entry.
   const int max_lag = static_cast<int>(0.5 / (fault->found_hz * step));
-  // Lags up to twice the largest pair lag, for the periodicity check.
-  const std::vector<double> r =
-      Autocorrelation(e, std::max(static_cast<int>((2 + kPeriodicLagTolerance) * max_lag), 2));
+  const std::vector<double> r = Autocorrelation(e, std::max(max_lag, 2));
   int first_minimum = 1;
   while (first_minimum < max_lag && r[first_minimum + 1] < r[first_minimum]) ++first_minimum;
   if (max_lag < 4 || first_minimum >= max_lag - 1) {
@@ -166,27 +169,15 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
   }
   if (peak < kMinPulsesApart * first_minimum) {
     s.refusal = SpallSizeRefusal::kWithinRinging;
+    char pulses[16];
+    std::snprintf(pulses, sizeof pulses, "%.1f", kMinPulsesApart);
     s.reason = "the second event (" + Ms(peak * step) + " after the first) lies within " +
-               std::to_string(static_cast<int>(kMinPulsesApart)) + " envelope pulses (" +
+               pulses + " envelope pulses (" +
                Ms(first_minimum * step) + " each) of the first: it cannot be told from the " +
                "band's ringing; the " + Mm(s.surface_speed * peak * step) +
                " it implies is under what the band resolves (" +
                Mm(s.surface_speed * kMinPulsesApart * first_minimum * step) + ")";
     return s;
-  }
-  // Beats of two resonances correlate at every multiple of 1/Δf; a pair of events only at Δt.
-  const int twice_lo = static_cast<int>((2 - kPeriodicLagTolerance) * peak);
-  const int twice_hi = static_cast<int>((2 + kPeriodicLagTolerance) * peak);
-  // Not near the fault period itself (2 × max_lag), where every record has its next impulse.
-  if (twice_hi < static_cast<int>((1 - kPeriodicLagTolerance) * 2 * max_lag)) {
-    const double twice = *std::max_element(r.begin() + twice_lo, r.begin() + twice_hi + 1);
-    if (twice - background >= kPeriodicLagShare * (r[peak] - background)) {
-      s.refusal = SpallSizeRefusal::kPeriodicLag;
-      s.reason = "the envelope's autocorrelation repeats its peak at " + Ms(peak * step) +
-                 " near twice that lag: two resonances beating in the band, not a spall's " +
-                 "entry and exit";
-      return s;
-    }
   }
   // The peak between lags by the parabola through its three values.
   const double curvature = r[peak - 1] - 2 * r[peak] + r[peak + 1];

@@ -169,8 +169,9 @@ TEST(DiagnoseCandidates, ABallDefectsImpulsesModulatedAtFtfGiveRollingElement) {
   }
 }
 
-// A band of noise whose power swings at FTF (1 + 0.8 cos 2π FTF t): its squared envelope holds
-// FTF and 2 FTF and nothing at BSF, BPFO or BPFI. That is a cage's own signature.
+// A band of noise whose power comes in bursts once per cage turn (a Gaussian window a tenth of
+// the turn wide: FTF and its harmonics in the squared envelope, nothing at BSF, BPFO or BPFI
+// but their coincidences with the FTF comb). That is a cage's own signature.
 TEST(DiagnoseCandidates, APureFtfModulationWithNoRollingElementFamilyIsCage) {
   const CharacteristicFrequencies f = Skf6205(kRpm);
   std::mt19937 rng(41);
@@ -182,24 +183,27 @@ TEST(DiagnoseCandidates, APureFtfModulationWithNoRollingElementFamilyIsCage) {
     const double y = normal(rng) + c * y1 - r * r * y2;
     y2 = y1;
     y1 = y;
-    x[i] = (1 + 0.8 * std::cos(2 * pi * f.ftf_hz * i / kFs)) * y + 5 * normal(rng);
+    const double turn = f.ftf_hz * i / kFs;
+    const double phase = turn - std::round(turn);  // −0.5 .. 0.5 of a cage turn
+    x[i] = std::exp(-0.5 * phase * phase / 0.01) * y + 2 * normal(rng);
   }
   const Diagnosis d = Diagnose(x, kFs, f);
   EXPECT_EQ(d.verdict, Verdict::kCage) << d.summary;
   EXPECT_LT(Family(d, FaultType::kRollingElement).score, kSupportingScore) << d.summary;
 }
 
-// Cage lines with a rolling element family behind them are its modulation: never `cage`.
+// FTF lines that come with a rolling element family are its modulation: a 2 × BSF train whose
+// amplitude swings at FTF (depth 0.8) is a rolling element fault, and its cage lines are not a
+// cage fault beside it.
 TEST(DiagnoseCandidates, FtfLinesWithARollingElementFamilyBehindThemAreNotCage) {
   const CharacteristicFrequencies f = Skf6205(kRpm);
-  // A weak 2 × BSF train (−18 dB) under a strong FTF modulation of the same resonance.
-  std::vector<double> x = ImpulseRecord(2 * f.bsf_hz, f.ftf_hz, 42, kTenSeconds, -18);
-  const Diagnosis d = Diagnose(x, kFs, f);
-  EXPECT_NE(d.verdict, Verdict::kCage) << d.summary;
-  EXPECT_TRUE(d.verdict == Verdict::kRollingElement ||
-              (d.verdict == Verdict::kInconclusive && !d.suspects.empty() &&
-               d.suspects.front() == FaultType::kRollingElement))
-      << d.summary;
+  const Diagnosis d = Diagnose(ImpulseRecord(2 * f.bsf_hz, f.ftf_hz, 42, kTenSeconds), kFs, f);
+  EXPECT_EQ(d.verdict, Verdict::kRollingElement) << d.summary;
+  EXPECT_NE(Family(d, FaultType::kCage).status, FamilyStatus::kClear) << d.summary;
+  for (const DiagnosisCandidate& c : d.candidates) {
+    EXPECT_FALSE(c.best_family == FaultType::kCage && c.best_status == FamilyStatus::kClear)
+        << ToString(c.prewhitening) << " " << c.band.low_hz << "-" << c.band.high_hz;
+  }
 }
 
 TEST(DiagnoseCandidates, NoisePlusShaftHarmonicsIsHealthyWithEveryCandidate) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -222,16 +223,22 @@ TEST(DiagnoseSynthetic, SlippedRollingElementImpulsesGiveRollingElementWithCageS
   EXPECT_FALSE(ball.sidebands.empty());
 }
 
-// A cage fault knocks once per cage turn: every multiple of FTF, the lowest strongest, so the
-// cage comb explains the lines at 9 × FTF ≈ BPFO too, rather than an outer race fault.
-TEST(DiagnoseSynthetic, SlippedCageImpulsesGiveCage) {
+// A cage fault knocks once per cage turn: every multiple of FTF, the lowest strongest. That comb
+// holds every other family's lines too (BPFO = 9 FTF; 2 × BSF = 11.83 FTF, within the slip band
+// of 12 FTF), so the FTF family is found where it is, and the verdict is `cage` or, with another
+// family reaching p = 0.1 behind it, `inconclusive` naming the cage among the suspects: never
+// an outer race or a ball.
+TEST(DiagnoseSynthetic, SlippedCageImpulsesGiveCageOrInconclusiveNamingTheCage) {
   const CharacteristicFrequencies f = Skf6205(1797);
   const double rate = f.ftf_hz * 0.99;
   const Diagnosis d = Diagnose(FaultRecord(rate, 0, 17), kFs, f);
   ExpectConsistent(d);
-  EXPECT_EQ(d.verdict, Verdict::kCage) << d.summary;
+  ASSERT_TRUE(d.verdict == Verdict::kCage || d.verdict == Verdict::kInconclusive) << d.summary;
+  if (d.verdict == Verdict::kInconclusive) {
+    EXPECT_NE(std::find(d.suspects.begin(), d.suspects.end(), FaultType::kCage), d.suspects.end());
+  }
+  EXPECT_EQ(Family(d, FaultType::kCage).status, FamilyStatus::kClear) << d.summary;
   EXPECT_NEAR(Family(d, FaultType::kCage).found_hz, rate, rate * 2 * kSyntheticFoundTolerance);
-  EXPECT_EQ(d.Faults().size(), 1u) << d.summary;
 }
 
 // Two faults at once: tests/engine/diagnosis_candidates_test.cc (inconclusive, naming both).

@@ -83,6 +83,10 @@ struct FaultFamily {
   std::vector<FamilyLine> ftf_lines;
   // Rolling element: the comb's fundamental in BSFs, 1 (BSF) or 2 (2 × BSF); else 0.
   int bsf_multiple = 0;
+  // Rolling element: every line found lies on one comb of the cage rate (a frequency within
+  // the FTF's slip band): the cage's lines or a race fault's N · FTF pattern explain it as well,
+  // so it is weak at most, and no evidence behind FTF lines.
+  bool cage_rate_comb = false;
   int harmonics_tested = 0;           // orders that fit under the analysed range
   double score = 0;                   // −log10 of the family's false-alarm probability
   FamilyStatus status = FamilyStatus::kUntestable;

@@ -31,12 +31,10 @@ enum class SpallSizeRefusal {
   kWithinRinging,      // the second event lies within kMinPulsesApart envelope pulses of the
                        // first: it cannot be told from the band's own ringing, and the length
                        // it implies is under what the band resolves
-  kPeriodicLag,        // the lag repeats (a peak near twice it as strong): two resonances
-                       // beating in the band, not an entry and an exit
 };
 
 // "", "no_race_fault", "varying_speed", "events_not_resolved", "no_double_event",
-// "within_ringing", "periodic_lag".
+// "within_ringing".
 const char* ToString(SpallSizeRefusal refusal);
 
 // The weaker event's share of the pair's correlation that counts as a visible double event:
@@ -46,12 +44,9 @@ const char* ToString(SpallSizeRefusal refusal);
 inline constexpr double kMinPairCorrelation = 0.05;
 // Entry and exit must lie at least this many envelope pulses apart (the pulse: the lag of the
 // autocorrelation's first minimum, ~1/B): each event's envelope is a pulse that long, so two
-// events closer than two of them overlap, and a peak there is the ringing's own shape.
-inline constexpr double kMinPulsesApart = 2;
-// A peak within ± this fraction of twice the pair's lag, at least kPeriodicLagShare of the
-// pair's height above the background, makes the lag periodic: beats, not a pair of events.
-inline constexpr double kPeriodicLagTolerance = 0.1;
-inline constexpr double kPeriodicLagShare = 0.5;
+// events closer than 1.5 of them overlap by more than half, and a peak there is the ringing's
+// own shape.
+inline constexpr double kMinPulsesApart = 1.5;
 
 struct SpallSizeEstimate {
   SpallSizeRefusal refusal = SpallSizeRefusal::kNoRaceFault;
@@ -60,7 +55,7 @@ struct SpallSizeEstimate {
   double event_separation = 0;  // Δt, in s
   double surface_speed = 0;     // v, in m/s
   double length = 0;            // L, in m
-  double uncertainty = 0;       // ± in m: v / (2B), B the demodulation band's width
+  double uncertainty = 0;  // ± in m: v / (2B), B the band's width
   double pair_correlation = 0;  // the pair's peak over the zero lag
   // The band whose squared envelope was correlated, in Hz: the diagnosis's, widened about its
   // centre (doubling) until its envelope pulse parts the events.
