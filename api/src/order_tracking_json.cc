@@ -90,6 +90,8 @@ std::vector<double> ShaftAngleFromJson(const json& request) {
 json OrderDiagnosisToJson(const engine::OrderDiagnosis& o, const std::string& source) {
   engine::Diagnosis d;  // DiagnosisToJson's family fields, then renamed
   d.families = o.families;
+  d.verdict = o.verdict;  // Faults() lists the clear families of a fault verdict only
+  d.suspects = o.suspects;
   const json hz = DiagnosisToJson(d, 0);
   json faults = json::array(), families = json::array();
   for (const json& f : hz["faults"]) faults.push_back(InOrders(f));
@@ -104,6 +106,7 @@ json OrderDiagnosisToJson(const engine::OrderDiagnosis& o, const std::string& so
           {"orders", OrdersToJson(o.orders)},
           {"shaft_order", o.shaft_order},
           {"verdict", engine::ToString(o.verdict)},
+          {"suspects", hz["suspects"]},
           {"summary", o.summary},
           {"faults", faults},
           {"families", families}};

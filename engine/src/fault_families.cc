@@ -284,11 +284,12 @@ class Fitter {
       if (!c || c->minus_log10_p <= threshold) return std::nullopt;
       return c->bin;
     };
-    for (int m = 1; m * f_hz <= TopHz(); ++m) {
-      if (const std::optional<int> k = significant(m * f_hz)) Claim(*k);
+    const double f = f_hz;
+    for (int m = 1; m * f <= TopHz(); ++m) {
+      if (const std::optional<int> k = significant(m * f)) Claim(*k);
       for (int sign : {-1, 1}) {
         for (int p = 1; sideband_hz > 0; ++p) {
-          const std::optional<int> k = significant(m * f_hz + sign * p * sideband_hz);
+          const std::optional<int> k = significant(m * f + sign * p * sideband_hz);
           if (!k) break;
           Claim(*k);
         }
@@ -475,6 +476,10 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
     return best_family;
   };
   bool any_clear = false;
+  // The rolling element family as first fitted, before any other family took its lines, if it
+  // then stood clear as a comb of its own (cage-rate comb or not).
+  std::optional<FaultFamily> rolling_element_first;
+  bool first_pass = true;
   while (!remaining.empty()) {
     std::vector<FaultFamily> fits;
     std::vector<Fit> raw;
@@ -495,6 +500,7 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
     // A comb of the cage rate is no rolling element fault's own: weak (inconclusive) at most.
     for (FaultFamily& family : fits) {
       if (family.type != FaultType::kRollingElement) continue;
+      if (first_pass && family.status == FamilyStatus::kClear) rolling_element_first = family;
       family.cage_rate_comb = OnCageRateComb(family, f.ftf_hz, measured_ftf, s, fitter.df());
       if (family.status == FamilyStatus::kClear && family.cage_rate_comb) {
         family.status = FamilyStatus::kWeak;
@@ -534,6 +540,25 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
     }
     out.families.push_back(best);
     remaining.erase(remaining.begin() + static_cast<long>(top));
+    first_pass = false;
+  }
+  // FTF lines that come with a rolling element family are its modulation (a ball defect goes
+  // through the load zone once per cage turn; cage faults are rare): when the cage comb stood
+  // clear and took the lines a rolling element comb had, with no race fault beside, that comb
+  // is the fault and the FTF lines its modulation.
+  bool race_clear = false, cage_clear = false;
+  for (const FaultFamily& family : out.families) {
+    race_clear |= (family.type == FaultType::kOuterRace || family.type == FaultType::kInnerRace) &&
+                  family.status == FamilyStatus::kClear;
+    cage_clear |= family.type == FaultType::kCage && family.status == FamilyStatus::kClear;
+  }
+  if (cage_clear && !race_clear && rolling_element_first) {
+    for (FaultFamily& family : out.families) {
+      if (family.type == FaultType::kRollingElement) {
+        family = *rolling_element_first;
+        family.status = FamilyStatus::kClear;
+      }
+    }
   }
   // FTF lines that stood first are still the modulation of a fault found after them.
   bool fault_behind = false;

@@ -4,6 +4,7 @@
 // whose simulator and diagnosis disagree on the same bearing cannot be trusted on either.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "srblab/api/service.h"
@@ -80,17 +81,17 @@ TEST_P(SimulatedRollerDefect, IsARollingElementFaultWithTheDefaults) {
   EXPECT_EQ(d["candidates"].size(), 9u) << d["summary"];
 }
 
-// A 1.5 mm spall on a 1 s record is at the edge of what it resolves: inconclusive is allowed,
-// another part never.
+// A 1.5 mm spall on a 1 s record is at the edge of what it resolves: inconclusive is allowed
+// (with the rolling element among the suspects), another part as the verdict never.
 TEST(SimulatedRollerDefect, ASmallSpallOnAShortRecordNamesNoOtherPart) {
   for (int seed : {3, 4}) {
     const json d =
         DiagnosisByRunId(RunOf("signal", SensorRequest({"", Rectangular(1.5), kOneSecond, seed})));
-    EXPECT_TRUE(d["verdict"] == "rolling_element" || d["verdict"] == "inconclusive" ||
-                d["verdict"] == "healthy")
+    ASSERT_TRUE(d["verdict"] == "rolling_element" || d["verdict"] == "inconclusive")
         << d["summary"];
-    if (d["verdict"] == "inconclusive" && !d["suspects"].empty()) {
-      EXPECT_EQ(d["suspects"][0], "rolling_element") << d["summary"];
+    if (d["verdict"] == "inconclusive") {
+      const json& s = d["suspects"];
+      EXPECT_NE(std::find(s.begin(), s.end(), json("rolling_element")), s.end()) << d["summary"];
     }
   }
 }

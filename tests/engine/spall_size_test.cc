@@ -59,6 +59,9 @@ SignalAnalysisSpec SpallRecord(const SpallCase& c, double noise_fraction = kNois
 SpallSizeEstimate SizeOf(const SignalAnalysisSpec& a) {
   const SignalAnalysis r = AnalyzeSignal(a);
   EXPECT_TRUE(r.diagnosis.spall_size.has_value());
+  if (r.diagnosis.spall_size && !r.diagnosis.spall_size->IsEstimated()) {
+    std::printf("diagnosis: %s\n", r.diagnosis.summary.c_str());
+  }
   return r.diagnosis.spall_size.value_or(SpallSizeEstimate{});
 }
 
