@@ -146,8 +146,21 @@ int main(int argc, char** argv) {
     }
   }
   const std::string dir = manifest.substr(0, manifest.find_last_of('/') + 1);
-  std::map<std::string, std::map<std::string, int>> confusion;
-  int right = 0, wrong_part = 0, healthy_records = 0, false_alarms = 0, total = 0;
+  // Tallies of all records and of the development set (cwru12k/).
+  struct Tally {
+    std::map<std::string, std::map<std::string, int>> confusion;
+    int right = 0, wrong_part = 0, healthy_records = 0, false_alarms = 0, total = 0;
+    void Add(const std::string& truth, const std::string& verdict) {
+      ++total;
+      ++confusion[truth][verdict];
+      if (verdict == truth) ++right;
+      if (IsFault(verdict) && verdict != truth) ++wrong_part;
+      if (truth == "healthy") {
+        ++healthy_records;
+        if (IsFault(verdict)) ++false_alarms;
+      }
+    }
+  } all, development;
   int sized = 0, sized_hold = 0, refused = 0;
   double seconds = 0;
   std::printf("%-28s %-16s %-16s %8s  %s\n", "record", "truth", "verdict", "ms", "spall size");
@@ -164,15 +177,9 @@ int main(int argc, char** argv) {
     const Diagnosis d = DiagnoseSignal(spec);
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     seconds += dt;
-    ++total;
     const std::string verdict = ToString(d.verdict);
-    ++confusion[r.truth][verdict];
-    if (verdict == r.truth) ++right;
-    if (IsFault(verdict) && verdict != r.truth) ++wrong_part;
-    if (r.truth == "healthy") {
-      ++healthy_records;
-      if (IsFault(verdict)) ++false_alarms;
-    }
+    all.Add(r.truth, verdict);
+    if (r.file.rfind("cwru12k/", 0) == 0) development.Add(r.truth, verdict);
     std::string size_words = "-";
     if (d.spall_size && d.spall_size->race != FaultType::kCage) {
       const SpallSizeEstimate& s = *d.spall_size;
@@ -213,19 +220,27 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("\nconfusion (rows: truth, columns: verdict)\n%-16s", "");
-  for (const std::string& s : kStates) std::printf(" %15s", s.c_str());
-  std::printf("\n");
-  for (const std::string& t : kStates) {
-    if (!confusion.count(t)) continue;
-    std::printf("%-16s", t.c_str());
-    for (const std::string& s : kStates) std::printf(" %15d", confusion[t][s]);
+  for (const auto& [name, t] : {std::pair<const char*, const Tally&>{"all records", all},
+                                 std::pair<const char*, const Tally&>{"development set (cwru12k/)",
+                                                                      development}}) {
+    if (t.total == 0) continue;
+    std::printf("\n%s: confusion (rows: truth, columns: verdict)\n%-16s", name, "");
+    for (const std::string& s : kStates) std::printf(" %15s", s.c_str());
     std::printf("\n");
+    for (const std::string& truth : kStates) {
+      if (!t.confusion.count(truth)) continue;
+      std::printf("%-16s", truth.c_str());
+      for (const std::string& s : kStates) {
+        const auto& row = t.confusion.at(truth);
+        std::printf(" %15d", row.count(s) ? row.at(s) : 0);
+      }
+      std::printf("\n");
+    }
+    std::printf("right %d/%d, wrong part %d, false alarms %d/%d healthy records\n", t.right,
+                t.total, t.wrong_part, t.false_alarms, t.healthy_records);
   }
-  std::printf("\nright %d/%d, wrong part %d, false alarms %d/%d healthy records\n", right, total,
-              wrong_part, false_alarms, healthy_records);
   std::printf("spall sizes: %d reported, %d hold the true size within 2 sigma, %d refused\n",
               sized, sized_hold, refused);
-  std::printf("time per record: %.1f ms (mean of %d)\n", 1e3 * seconds / total, total);
+  std::printf("time per record: %.1f ms (mean of %d)\n", 1e3 * seconds / all.total, all.total);
   return 0;
 }

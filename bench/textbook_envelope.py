@@ -87,13 +87,38 @@ def diagnose(x, fs, f):
     return family if ratios[family] >= RATIO_THRESHOLD else "healthy"
 
 
+class Tally:
+    def __init__(self):
+        self.confusion, self.total, self.right, self.wrong_part = {}, 0, 0, 0
+        self.healthy = self.false_alarms = 0
+
+    def add(self, truth, verdict):
+        self.confusion.setdefault(truth, {}).setdefault(verdict, 0)
+        self.confusion[truth][verdict] += 1
+        self.total += 1
+        self.right += verdict == truth
+        fault = verdict not in ("healthy", "inconclusive")
+        self.wrong_part += fault and verdict != truth
+        if truth == "healthy":
+            self.healthy += 1
+            self.false_alarms += fault
+
+    def show(self, name):
+        print(f"\n{name}: confusion (rows: truth, columns: verdict)")
+        print(" " * 16 + "".join(f" {s:>15s}" for s in STATES))
+        for t in STATES:
+            if t in self.confusion:
+                print(f"{t:16s}" + "".join(f" {self.confusion[t].get(s, 0):15d}" for s in STATES))
+        print(f"right {self.right}/{self.total}, wrong part {self.wrong_part}, "
+              f"false alarms {self.false_alarms}/{self.healthy} healthy records")
+
+
 def main():
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     manifest = sys.argv[1] if len(sys.argv) > 1 else os.path.join(
         root, "tests", "testdata", "measured", "records.csv")
     folder = os.path.dirname(manifest)
-    confusion = {}
-    right = wrong_part = healthy = false_alarms = 0
+    tallies = {"all records": Tally(), "development set (cwru12k/)": Tally()}
     seconds = 0.0
     rows = list(csv.DictReader(open(manifest)))
     print(f"{'record':28s} {'truth':16s} {'verdict':16s} {'ms':>8s}")
@@ -104,22 +129,13 @@ def main():
         dt = time.perf_counter() - t0
         seconds += dt
         truth = r["truth"]
-        confusion.setdefault(truth, {}).setdefault(verdict, 0)
-        confusion[truth][verdict] += 1
-        right += verdict == truth
-        fault = verdict not in ("healthy", "inconclusive")
-        wrong_part += fault and verdict != truth
-        if truth == "healthy":
-            healthy += 1
-            false_alarms += fault
+        tallies["all records"].add(truth, verdict)
+        if r["file"].startswith("cwru12k/"):
+            tallies["development set (cwru12k/)"].add(truth, verdict)
         print(f"{os.path.basename(r['file']):28s} {truth:16s} {verdict:16s} {dt * 1e3:8.1f}")
-    print("\nconfusion (rows: truth, columns: verdict)")
-    print(" " * 16 + "".join(f" {s:>15s}" for s in STATES))
-    for t in STATES:
-        if t in confusion:
-            print(f"{t:16s}" + "".join(f" {confusion[t].get(s, 0):15d}" for s in STATES))
-    print(f"\nright {right}/{len(rows)}, wrong part {wrong_part}, "
-          f"false alarms {false_alarms}/{healthy} healthy records")
+    for name, t in tallies.items():
+        if t.total:
+            t.show(name)
     print(f"time per record: {1e3 * seconds / len(rows):.1f} ms (mean of {len(rows)})")
 
 
