@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,9 @@ namespace {
 // predict the fault's own impulses (Sawalhi et al. 2007 fit it to the healthy part).
 constexpr double kArMemoryPerFaultPeriod = 0.5;
 constexpr double kMaxSlipBand = 0.2;
+// Samples an AR model is fitted on: 2^17, 2.7 s at 48 kHz, ≥ 1000 per coefficient of the
+// largest order ArMaxOrder gives at 48 kHz (128); the 12 kHz records of 10 s are whole.
+constexpr int kArModelSamples = 1 << 17;
 // Each end of the record is tapered over 1 % of its length (ForwardHalfSpectrum): the jump
 // between its last and first samples would be an impulse in every band, and after cepstral
 // prewhitening a band of little signal shows nothing else (a kurtosis of 10⁵ on a record
@@ -352,8 +356,13 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
     if (kind == Prewhitening::kCepstral) {
       internal::CepstralPrewhitenBins(p.x);
     } else if (kind == Prewhitening::kAutoregressive) {
-      p.ar_order = ChooseArOrder(spec.signal, ArMaxOrder(spec));
-      internal::ArFilterBins(p.x, FitArModel(spec.signal, p.ar_order));
+      // The model (a spectral envelope of ≤ kArMaxOrder coefficients) is fitted on the first
+      // kArModelSamples of a longer record: each coefficient then rests on over a thousand
+      // samples per order, and the O(n · order) fits stay within the time budget.
+      const std::span<const double> head(
+          spec.signal.data(), std::min(spec.signal.size(), static_cast<size_t>(kArModelSamples)));
+      p.ar_order = ChooseArOrder(head, ArMaxOrder(spec));
+      internal::ArFilterBins(p.x, FitArModel(head, p.ar_order));
     }
     p.bands = ChooseBands(spec, band_frequencies, p.x, raw_power, p.kurtogram);
     tried += p.bands.size();

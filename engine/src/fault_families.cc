@@ -137,6 +137,7 @@ class Fitter {
     const int n = static_cast<int>(a_.size());
     background_.assign(last_ + 2, 0.0);
     r_.assign(last_ + 2, 0.0);
+    minus_log10_p_.assign(last_ + 2, 0.0);
     claimed_.assign(last_ + 2, false);
     // The window [max(1, k − w), min(n, k + w + 1)) kept sorted as it slides: each step drops
     // and adds at most one bin (a binary search and a short move), not a fresh selection.
@@ -154,6 +155,7 @@ class Fitter {
       background_[k] = window[window.size() / 2];
       const double ratio = background_[k] > 0 ? a_[k] / background_[k] : 0.0;
       r_[k] = kLn2 * ratio * ratio;
+      minus_log10_p_[k] = MinusLog10LineFalseAlarm(r_[k]);
     }
   }
 
@@ -168,7 +170,7 @@ class Fitter {
     Candidate best{0, static_cast<int>(k), 0};
     for (long j = k - kLineWindowBins; j <= k + kLineWindowBins; ++j) {
       if ((claimed_[j] && !ignore_claims) || !IsPeak(static_cast<int>(j))) continue;
-      if (r_[j] > best.r) best = {MinusLog10LineFalseAlarm(r_[j]), static_cast<int>(j), r_[j]};
+      if (r_[j] > best.r) best = {minus_log10_p_[j], static_cast<int>(j), r_[j]};
     }
     return best;
   }
@@ -308,6 +310,7 @@ class Fitter {
   double candidates_ = 1;
   int last_ = 1;
   std::vector<double> background_, r_;
+  std::vector<double> minus_log10_p_;  // of each bin's line test, from r_
   std::vector<bool> claimed_;
 };
 

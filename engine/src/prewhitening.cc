@@ -40,6 +40,31 @@ std::vector<double> Autocorrelation(std::span<const double> x, int p) {
   return r;
 }
 
+// The Levinson–Durbin recursion on r_0 .. r_order; `at` (if set) is called with the model of
+// every order m = 1 .. order as the recursion reaches it (each depends on r_0 .. r_m only, so it
+// is the model FitArModel(signal, m) gives).
+template <class AtOrder>
+ArModel Levinson(const std::vector<double>& r, int order, AtOrder at) {
+  ArModel model;
+  model.coefficients.assign(order, 0.0);
+  double error = r[0];
+  if (!(error > 0)) return model;  // a constant record: nothing to predict
+  std::vector<double>& a = model.coefficients;
+  std::vector<double> previous(order);
+  for (int m = 1; m <= order; ++m) {
+    double acc = r[m];
+    for (int k = 1; k < m; ++k) acc += a[k - 1] * r[m - k];
+    const double reflection = -acc / error;
+    previous.assign(a.begin(), a.end());
+    for (int k = 1; k < m; ++k) a[k - 1] = previous[k - 1] + reflection * previous[m - k - 1];
+    a[m - 1] = reflection;
+    error *= 1 - reflection * reflection;
+    at(m, a, error);
+  }
+  model.residual_variance = error;
+  return model;
+}
+
 double Kurtosis(const std::vector<double>& e) {
   double m2 = 0, m4 = 0;
   for (double v : e) {
@@ -123,24 +148,8 @@ std::vector<double> CepstralPrewhiten(std::span<const double> signal) {
 
 ArModel FitArModel(std::span<const double> signal, int order) {
   CheckOrder(signal, order);
-  const std::vector<double> r = Autocorrelation(signal, order);
-  ArModel model;
-  model.coefficients.assign(order, 0.0);
-  double error = r[0];
-  if (!(error > 0)) return model;  // a constant record: nothing to predict
-  std::vector<double>& a = model.coefficients;
-  std::vector<double> previous(order);
-  for (int m = 1; m <= order; ++m) {
-    double acc = r[m];
-    for (int k = 1; k < m; ++k) acc += a[k - 1] * r[m - k];
-    const double reflection = -acc / error;
-    previous.assign(a.begin(), a.end());
-    for (int k = 1; k < m; ++k) a[k - 1] = previous[k - 1] + reflection * previous[m - k - 1];
-    a[m - 1] = reflection;
-    error *= 1 - reflection * reflection;
-  }
-  model.residual_variance = error;
-  return model;
+  return Levinson(Autocorrelation(signal, order), order,
+                  [](int, const std::vector<double>&, double) {});
 }
 
 std::vector<double> ArResidual(std::span<const double> signal, const ArModel& model) {
@@ -160,13 +169,17 @@ int ChooseArOrder(std::span<const double> signal, int max_order) {
   CheckOrder(signal, max_order);
   int best_order = 1;
   double best = -1;
-  for (int order = 1; order <= max_order; order *= 2) {
-    const double k = Kurtosis(ArResidual(signal, FitArModel(signal, order)));
+  // One autocorrelation and one recursion give every order's model (the same as FitArModel's).
+  const std::vector<double> r = Autocorrelation(signal, max_order);
+  Levinson(r, max_order, [&](int m, const std::vector<double>& a, double error) {
+    if ((m & (m - 1)) != 0) return;  // powers of two only
+    ArModel model{std::vector<double>(a.begin(), a.begin() + m), error};
+    const double k = Kurtosis(ArResidual(signal, model));
     if (k > best) {
       best = k;
-      best_order = order;
+      best_order = m;
     }
-  }
+  });
   return best_order;
 }
 
