@@ -31,11 +31,22 @@ double Mean(std::span<const double> x) {
 std::vector<double> Autocorrelation(std::span<const double> x, int p) {
   const double mean = Mean(x);
   const size_t n = x.size();
+  std::vector<double> c(n);
+  for (size_t i = 0; i < n; ++i) c[i] = x[i] - mean;
   std::vector<double> r(p + 1, 0.0);
   for (int k = 0; k <= p; ++k) {
-    double sum = 0;
-    for (size_t i = k; i < n; ++i) sum += (x[i] - mean) * (x[i - k] - mean);
-    r[k] = sum / static_cast<double>(n);
+    // Four partial sums: independent additions the processor overlaps (one sum is a chain of
+    // dependent additions, a quarter of the speed on a record of 10^5 samples).
+    double sum[4] = {0, 0, 0, 0};
+    size_t i = k;
+    for (; i + 4 <= n; i += 4) {
+      sum[0] += c[i] * c[i - k];
+      sum[1] += c[i + 1] * c[i + 1 - k];
+      sum[2] += c[i + 2] * c[i + 2 - k];
+      sum[3] += c[i + 3] * c[i + 3 - k];
+    }
+    for (; i < n; ++i) sum[0] += c[i] * c[i - k];
+    r[k] = ((sum[0] + sum[1]) + (sum[2] + sum[3])) / static_cast<double>(n);
   }
   return r;
 }
