@@ -139,8 +139,8 @@ Judgement Judge(const std::vector<const std::vector<FaultFamily>*>& candidates) 
       if (other.score > top.score) std::swap(j.suspects[0], j.suspects[1]);
       j.reason = std::string(Words(top.type)) + " family (clear, score " + ScoreText(top.score) +
                  ") and " + Words(other.type) + " family (score " + ScoreText(other.score) +
-                 ") compete: the weaker is within a factor " + Hz(1 / kCompetingScoreRatio) +
-                 " of the stronger's score";
+                 ") compete: another part's family reaches at least " +
+                 ScoreText(100 * kCompetingScoreRatio) + " % of the clear family's score";
       return j;
     }
     j.verdict = VerdictOf(top.type);
