@@ -74,7 +74,9 @@ std::vector<double> Autocorrelation(const std::vector<double>& e, int max_lag) {
   return r;
 }
 
+// The race fault of a race verdict (an inconclusive one sizes nothing: which race is unknown).
 const FaultFamily* RaceFault(const Diagnosis& d) {
+  if (d.verdict != Verdict::kOuterRace && d.verdict != Verdict::kInnerRace) return nullptr;
   for (const FaultFamily& f : d.families) {
     if (f.status == FamilyStatus::kClear &&
         (f.type == FaultType::kOuterRace || f.type == FaultType::kInnerRace)) {
