@@ -53,8 +53,8 @@ std::vector<Record> ReadManifest(const std::string& path) {
     if (line.empty()) continue;
     const std::vector<std::string> c = SplitCsv(line);
     if (c.size() < 6) throw std::runtime_error("bad manifest line: " + line);
-    out.push_back({c[0], c[1], c[2], std::stod(c[3]), std::stod(c[4]),
-                   c[5].empty() ? 0.0 : std::stod(c[5])});
+    out.push_back(
+        {c[0], c[1], c[2], std::stod(c[3]), std::stod(c[4]), c[5].empty() ? 0.0 : std::stod(c[5])});
   }
   return out;
 }
@@ -111,7 +111,8 @@ CharacteristicFrequencies Frequencies(const Record& r) {
             .bpfi_hz = 5.4152 * fr,
             .bsf_hz = 4.7135 / 2 * fr};
   }
-  return CalcCharacteristicFrequencies(Geometry(r.bearing), {.inner = 2 * std::numbers::pi * r.rpm / 60});
+  return CalcCharacteristicFrequencies(Geometry(r.bearing),
+                                       {.inner = 2 * std::numbers::pi * r.rpm / 60});
 }
 
 const std::vector<std::string> kStates = {"healthy",         "outer_race", "inner_race",
@@ -141,7 +142,9 @@ int main(int argc, char** argv) {
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--records FILE] [--prewhitening P] [--verbose] [--only NAME]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--records FILE] [--prewhitening P] [--verbose] [--only NAME]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -199,30 +202,34 @@ int main(int argc, char** argv) {
       }
       size_words = buf;
     }
-    std::printf("%-28s %-16s %-16s %8.1f  %s\n", r.file.substr(r.file.find_last_of('/') + 1).c_str(),
-                r.truth.c_str(), verdict.c_str(), dt * 1e3, size_words.c_str());
+    std::printf("%-28s %-16s %-16s %8.1f  %s\n",
+                r.file.substr(r.file.find_last_of('/') + 1).c_str(), r.truth.c_str(),
+                verdict.c_str(), dt * 1e3, size_words.c_str());
     if (verbose) {
       std::printf("    %s\n", d.summary.c_str());
       if (d.spall_size) std::printf("    spall size: %s\n", d.spall_size->reason.c_str());
       for (const FaultFamily& f : d.families) {
         std::printf("    family %-16s %-10s score %8.2f found %.2f:", ToString(f.type),
                     ToString(f.status), f.score, f.found_hz);
-        for (const FamilyLine& l : f.harmonics) std::printf(" h%d@%.1f(%.0fdB)", l.order, l.frequency_hz, l.above_background_db);
-        for (const FamilyLine& l : f.sidebands) std::printf(" s%d%+d@%.1f(%.0fdB)", l.order, l.sideband, l.frequency_hz, l.above_background_db);
-        for (const FamilyLine& l : f.ftf_lines) std::printf(" ftf%d@%.1f(%.0fdB)", l.order, l.frequency_hz, l.above_background_db);
+        for (const FamilyLine& l : f.harmonics)
+          std::printf(" h%d@%.1f(%.0fdB)", l.order, l.frequency_hz, l.above_background_db);
+        for (const FamilyLine& l : f.sidebands)
+          std::printf(" s%d%+d@%.1f(%.0fdB)", l.order, l.sideband, l.frequency_hz,
+                      l.above_background_db);
+        for (const FamilyLine& l : f.ftf_lines)
+          std::printf(" ftf%d@%.1f(%.0fdB)", l.order, l.frequency_hz, l.above_background_db);
         std::printf("\n");
       }
       for (const DiagnosisCandidate& c : d.candidates) {
-        std::printf("    %-14s %7.0f-%-7.0f %-16s %-10s score %6.2f%s\n",
-                    ToString(c.prewhitening), c.band.low_hz, c.band.high_hz,
-                    ToString(c.best_family), ToString(c.best_status), c.best_score,
-                    c.decided ? "  (decided)" : "");
+        std::printf("    %-14s %7.0f-%-7.0f %-16s %-10s score %6.2f%s\n", ToString(c.prewhitening),
+                    c.band.low_hz, c.band.high_hz, ToString(c.best_family), ToString(c.best_status),
+                    c.best_score, c.decided ? "  (decided)" : "");
       }
     }
   }
-  for (const auto& [name, t] : {std::pair<const char*, const Tally&>{"all records", all},
-                                 std::pair<const char*, const Tally&>{"development set (cwru12k/)",
-                                                                      development}}) {
+  for (const auto& [name, t] :
+       {std::pair<const char*, const Tally&>{"all records", all},
+        std::pair<const char*, const Tally&>{"development set (cwru12k/)", development}}) {
     if (t.total == 0) continue;
     std::printf("\n%s: confusion (rows: truth, columns: verdict)\n%-16s", name, "");
     for (const std::string& s : kStates) std::printf(" %15s", s.c_str());
@@ -239,8 +246,8 @@ int main(int argc, char** argv) {
     std::printf("right %d/%d, wrong part %d, false alarms %d/%d healthy records\n", t.right,
                 t.total, t.wrong_part, t.false_alarms, t.healthy_records);
   }
-  std::printf("spall sizes: %d reported, %d hold the true size within 2 sigma, %d refused\n",
-              sized, sized_hold, refused);
+  std::printf("spall sizes: %d reported, %d hold the true size within 2 sigma, %d refused\n", sized,
+              sized_hold, refused);
   std::printf("time per record: %.1f ms (mean of %d)\n", 1e3 * seconds / all.total, all.total);
   return 0;
 }

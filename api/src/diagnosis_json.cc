@@ -34,15 +34,15 @@ json FamilyToJson(const engine::FaultFamily& f) {
   for (const engine::FamilyLine& l : f.harmonics) harmonics.push_back(LineToJson(l, false));
   for (const engine::FamilyLine& l : f.sidebands) sidebands.push_back(LineToJson(l, true));
   json out = {{"type", engine::ToString(f.type)},
-          {"status", engine::ToString(f.status)},
-          {"kinematic_hz", f.kinematic_hz},
-          {"found_hz", f.found_hz},
-          {"slip_percent", units::FractionToPercent(f.slip)},
-          {"modulation_hz", f.modulation_hz},
-          {"harmonics_tested", f.harmonics_tested},
-          {"harmonics", harmonics},
-          {"sidebands", sidebands},
-          {"score", f.score}};
+              {"status", engine::ToString(f.status)},
+              {"kinematic_hz", f.kinematic_hz},
+              {"found_hz", f.found_hz},
+              {"slip_percent", units::FractionToPercent(f.slip)},
+              {"modulation_hz", f.modulation_hz},
+              {"harmonics_tested", f.harmonics_tested},
+              {"harmonics", harmonics},
+              {"sidebands", sidebands},
+              {"score", f.score}};
   if (f.type == engine::FaultType::kRollingElement) {
     // Which comb (BSF or 2 × BSF) and the FTF lines counted with it.
     json ftf = json::array();

@@ -149,9 +149,9 @@ std::vector<DemodulationBand> ChooseBands(const DiagnosisSpec& spec,
       usable.push_back(b);
     }
   }
-  std::stable_sort(usable.begin(), usable.end(), [](const KurtogramBand& a, const KurtogramBand& b) {
-    return a.kurtosis > b.kurtosis;
-  });
+  std::stable_sort(
+      usable.begin(), usable.end(),
+      [](const KurtogramBand& a, const KurtogramBand& b) { return a.kurtosis > b.kurtosis; });
   std::vector<DemodulationBand> out;
   for (const KurtogramBand& b : usable) {
     if (static_cast<int>(out.size()) == kCandidateBandsPerPrewhitening) break;
@@ -346,10 +346,10 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   // correction every family's score takes.
   std::vector<Preprocessed> pre;
   const std::vector<Prewhitening> kinds =
-      spec.prewhitening ? std::vector<Prewhitening>{*spec.prewhitening}
-                        : std::vector<Prewhitening>{Prewhitening::kCepstral,
-                                                    Prewhitening::kAutoregressive,
-                                                    Prewhitening::kNone};
+      spec.prewhitening
+          ? std::vector<Prewhitening>{*spec.prewhitening}
+          : std::vector<Prewhitening>{Prewhitening::kCepstral, Prewhitening::kAutoregressive,
+                                      Prewhitening::kNone};
   size_t tried = 0;
   for (Prewhitening kind : kinds) {
     Preprocessed p{kind, 0, raw, {}, {}};
@@ -396,8 +396,14 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   for (size_t i = 0; i < fits.size(); ++i) {
     const CandidateFit& c = fits[i];
     const FaultFamily& best = c.fit.families.front();
-    d.candidates.push_back({pre[c.pre].prewhitening, pre[c.pre].ar_order, c.band, best.type,
-                            best.status, best.score, {}, i == j.decided});
+    d.candidates.push_back({pre[c.pre].prewhitening,
+                            pre[c.pre].ar_order,
+                            c.band,
+                            best.type,
+                            best.status,
+                            best.score,
+                            {},
+                            i == j.decided});
     for (const FaultFamily& f : c.fit.families) {
       d.candidates.back().family_scores[static_cast<size_t>(f.type)] = f.score;
     }

@@ -90,7 +90,8 @@ std::vector<Claim> BestPerPart(const std::vector<const std::vector<FaultFamily>*
   }
   std::vector<Claim> out;
   for (const auto& [type, claim] : best) out.push_back(claim);
-  std::sort(out.begin(), out.end(), [](const Claim& a, const Claim& b) { return a.score > b.score; });
+  std::sort(out.begin(), out.end(),
+            [](const Claim& a, const Claim& b) { return a.score > b.score; });
   return out;
 }
 
@@ -146,8 +147,8 @@ Judgement Judge(const std::vector<const std::vector<FaultFamily>*>& candidates) 
     j.verdict = VerdictOf(top.type);
     return j;
   }
-  const std::vector<Claim> weak = BestPerPart(
-      candidates, [](const FaultFamily& f) { return f.status == FamilyStatus::kWeak; });
+  const std::vector<Claim> weak =
+      BestPerPart(candidates, [](const FaultFamily& f) { return f.status == FamilyStatus::kWeak; });
   if (!weak.empty()) {
     j.verdict = Verdict::kInconclusive;
     j.decided = weak.front().candidate;

@@ -344,8 +344,8 @@ FaultFamily MakeFamily(const Fitter& fitter, const FamilySpec& spec, const Fit& 
   if (norm > 0) family.found_hz = weighted / norm;
   family.slip = family.found_hz / family.kinematic_hz - 1;
   // The modulation shows as sidebands, or for a rolling element as the FTF lines themselves.
-  const bool modulated = spec.modulation_hz <= 0 || !family.sidebands.empty() ||
-                         !family.ftf_lines.empty();
+  const bool modulated =
+      spec.modulation_hz <= 0 || !family.sidebands.empty() || !family.ftf_lines.empty();
   const bool comb = static_cast<int>(family.harmonics.size()) >= kMinClearHarmonics &&
                     family.harmonics.front().order <= kMaxLowestClearOrder && modulated;
   const size_t found = family.harmonics.size() + family.sidebands.size() + family.ftf_lines.size();
@@ -537,8 +537,7 @@ FamilyFit FitFaultFamilies(const Spectrum& ses, const CharacteristicFrequencies&
       const double pattern_rate = best.type == FaultType::kRollingElement ? f.ftf_hz
                                   : best.type == FaultType::kCage         ? 0.0
                                                                   : best.found_hz / elements;
-      const double sideband_hz =
-          best.type == FaultType::kRollingElement ? best.modulation_hz : fr;
+      const double sideband_hz = best.type == FaultType::kRollingElement ? best.modulation_hz : fr;
       fitter.ClaimComb(best.found_hz, sideband_hz, pattern_rate, Fitter::LineThreshold(raw[top]));
     }
     out.families.push_back(best);

@@ -173,11 +173,10 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
     s.refusal = SpallSizeRefusal::kWithinRinging;
     char pulses[16];
     std::snprintf(pulses, sizeof pulses, "%.1f", kMinPulsesApart);
-    s.reason = "the second event (" + Ms(peak * step) + " after the first) lies within " +
-               pulses + " envelope pulses (" +
-               Ms(first_minimum * step) + " each) of the first: it cannot be told from the " +
-               "band's ringing; the " + Mm(s.surface_speed * peak * step) +
-               " it implies is under what the band resolves (" +
+    s.reason = "the second event (" + Ms(peak * step) + " after the first) lies within " + pulses +
+               " envelope pulses (" + Ms(first_minimum * step) +
+               " each) of the first: it cannot be told from the " + "band's ringing; the " +
+               Mm(s.surface_speed * peak * step) + " it implies is under what the band resolves (" +
                Mm(s.surface_speed * kMinPulsesApart * first_minimum * step) + ")";
     return s;
   }

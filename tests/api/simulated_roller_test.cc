@@ -36,12 +36,12 @@ struct RollerCase {
 };
 
 json Rectangular(double length_mm) {
-  return {{"race", "roller"}, {"shape", "rectangular"}, {"length_mm", length_mm},
-          {"depth_mm", 0.05}};
+  return {
+      {"race", "roller"}, {"shape", "rectangular"}, {"length_mm", length_mm}, {"depth_mm", 0.05}};
 }
 json Ellipse(double a_mm, double b_mm) {
-  return {{"race", "roller"}, {"semi_axis_a_mm", a_mm}, {"semi_axis_b_mm", b_mm},
-          {"depth_mm", 0.05}};
+  return {
+      {"race", "roller"}, {"semi_axis_a_mm", a_mm}, {"semi_axis_b_mm", b_mm}, {"depth_mm", 0.05}};
 }
 
 // The signal of the runs: a 22216-EK at 750 rpm, a 3 kHz housing mode, a shaft harmonic,
@@ -98,10 +98,11 @@ TEST(SimulatedRollerDefect, ASmallSpallOnAShortRecordNamesNoOtherPart) {
 
 std::vector<RollerCase> Grid() {
   std::vector<RollerCase> out;
-  const std::vector<std::pair<const char*, json>> defects = {
-      {"rect2mm", Rectangular(2)},      {"rect3mm", Rectangular(3)},
-      {"rect4mm", Rectangular(4)},      {"ellipse10x5", Ellipse(10, 5)},
-      {"ellipse20x10", Ellipse(20, 10)}};
+  const std::vector<std::pair<const char*, json>> defects = {{"rect2mm", Rectangular(2)},
+                                                             {"rect3mm", Rectangular(3)},
+                                                             {"rect4mm", Rectangular(4)},
+                                                             {"ellipse10x5", Ellipse(10, 5)},
+                                                             {"ellipse20x10", Ellipse(20, 10)}};
   for (const auto& [name, defect] : defects) {
     for (const RecordLength& record : {kOneSecond, kTwoSeconds}) {
       for (int seed : {3, 4}) {

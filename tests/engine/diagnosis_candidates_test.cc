@@ -109,8 +109,8 @@ TEST(DiagnoseCandidates, EveryPrewhiteningAndSeveralBandsAreTriedAndOneDecides) 
   ASSERT_GE(d.candidates.size(), 3u);
   ASSERT_LE(d.candidates.size(), 3u * kCandidateBandsPerPrewhitening);
   int decided = 0, kinds = 0;
-  for (Prewhitening p : {Prewhitening::kCepstral, Prewhitening::kAutoregressive,
-                         Prewhitening::kNone}) {
+  for (Prewhitening p :
+       {Prewhitening::kCepstral, Prewhitening::kAutoregressive, Prewhitening::kNone}) {
     bool seen = false;
     for (const DiagnosisCandidate& c : d.candidates) seen |= c.prewhitening == p;
     kinds += seen;

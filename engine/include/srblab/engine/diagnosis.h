@@ -113,7 +113,7 @@ struct DiagnosisCandidate {
   double best_score = 0;  // that family's score, corrected for the candidates tried
   // Every family's score here (corrected), indexed by FaultType.
   std::array<double, 4> family_scores{};
-  bool decided = false;   // the candidate whose evidence the verdict and families are
+  bool decided = false;  // the candidate whose evidence the verdict and families are
 };
 
 struct Diagnosis {

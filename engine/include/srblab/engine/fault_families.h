@@ -87,8 +87,8 @@ struct FaultFamily {
   // the FTF's slip band): the cage's lines or a race fault's N · FTF pattern explain it as well,
   // so it is weak at most, and no evidence behind FTF lines.
   bool cage_rate_comb = false;
-  int harmonics_tested = 0;           // orders that fit under the analysed range
-  double score = 0;                   // −log10 of the family's false-alarm probability
+  int harmonics_tested = 0;  // orders that fit under the analysed range
+  double score = 0;          // −log10 of the family's false-alarm probability
   FamilyStatus status = FamilyStatus::kUntestable;
 };
 

@@ -55,7 +55,7 @@ struct SpallSizeEstimate {
   double event_separation = 0;  // Δt, in s
   double surface_speed = 0;     // v, in m/s
   double length = 0;            // L, in m
-  double uncertainty = 0;  // ± in m: v / (2B), B the band's width
+  double uncertainty = 0;       // ± in m: v / (2B), B the band's width
   double pair_correlation = 0;  // the pair's peak over the zero lag
   // The band whose squared envelope was correlated, in Hz: the diagnosis's, widened about its
   // centre (doubling) until its envelope pulse parts the events.
