@@ -239,7 +239,6 @@ void LowPass(std::vector<double>& e, double rate, double cutoff_hz) {
 }
 
 OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x, int lo, int hi,
-                                const DemodulationBand& band, Prewhitening prewhitening,
                                 size_t tried) {
   OrderDiagnosis o;
   const std::vector<double>& theta = spec.shaft_angle;
@@ -277,21 +276,27 @@ OrderDiagnosis DiagnoseInOrders(const DiagnosisSpec& spec, const HalfSpectrum& x
   // The band was chosen among `tried` candidates on the same record: the same correction.
   options.candidates = static_cast<double>(tried);
   FamilyFit fit = FitFaultFamilies(o.envelope_spectrum, o.orders, options);
+  o.families = std::move(fit.families);
+  o.background = std::move(fit.background);
+  o.shaft_order = fit.shaft_hz;
+  return o;
+}
+
+// o's verdict, suspects and summary from the judgement over every candidate's orders.
+void SummarizeOrders(const internal::Judgement& j, OrderDiagnosis& o, const DemodulationBand& band,
+                     Prewhitening prewhitening, size_t tried) {
   Diagnosis od;
-  od.families = std::move(fit.families);
+  od.families = std::move(o.families);
   od.envelope_spectrum = std::move(o.envelope_spectrum);  // lent to Summarize, not copied
   od.band = band;
   od.prewhitening = prewhitening;
-  internal::Summarize(internal::Judge({&od.families}), od, "orders", tried);
+  internal::Summarize(j, od, "orders", tried);
   o.envelope_spectrum = std::move(od.envelope_spectrum);
   o.families = std::move(od.families);
-  o.background = std::move(fit.background);
-  o.shaft_order = fit.shaft_hz;
   o.verdict = od.verdict;
   o.suspects = od.suspects;
   o.summary = "Order tracked (" + Hz(o.min_shaft_hz * 60) + "-" + Hz(o.max_shaft_hz * 60) +
               " rpm): " + od.summary;
-  return o;
 }
 
 }  // namespace
@@ -388,8 +393,18 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
       fits.push_back(std::move(c));
     }
   }
+  // The evidence: every candidate's families in Hz, or with a shaft angle in orders (a varying
+  // speed smears the lines in Hz).
+  std::vector<OrderDiagnosis> orders;
   std::vector<const std::vector<FaultFamily>*> evidence;
-  for (const CandidateFit& c : fits) evidence.push_back(&c.fit.families);
+  if (tracked) {
+    for (const CandidateFit& c : fits) {
+      orders.push_back(DiagnoseInOrders(spec, pre[c.pre].x, c.lo, c.hi, tried));
+    }
+    for (const OrderDiagnosis& o : orders) evidence.push_back(&o.families);
+  } else {
+    for (const CandidateFit& c : fits) evidence.push_back(&c.fit.families);
+  }
   const internal::Judgement j = internal::Judge(evidence);
 
   Diagnosis d;
@@ -418,12 +433,17 @@ Diagnosis DiagnoseSignal(const DiagnosisSpec& spec) {
   d.families = std::move(chosen.fit.families);
   d.background = std::move(chosen.fit.background);
   d.shaft_hz = chosen.fit.shaft_hz;
-  internal::Summarize(j, d, "Hz", tried);
   if (tracked) {
-    d.orders = DiagnoseInOrders(spec, p.x, chosen.lo, chosen.hi, d.band, d.prewhitening, tried);
+    // The Hz fields of the candidate the orders chose, summarized on their own; then the
+    // verdict in orders.
+    internal::Summarize(internal::Judge({&d.families}), d, "Hz", 1);
+    SummarizeOrders(j, orders[j.decided], d.band, d.prewhitening, tried);
+    d.orders = std::move(orders[j.decided]);
     d.verdict = d.orders->verdict;
     d.suspects = d.orders->suspects;
     d.summary = d.orders->summary;
+  } else {
+    internal::Summarize(j, d, "Hz", tried);
   }
   if (spec.geometry) {
     // Events are timed in the deciding prewhitening's most impulsive band (its first), whichever
