@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <numbers>
@@ -251,6 +252,8 @@ TEST(DiagnoseCandidates, FalseAlarmsStayCalibratedWhenEveryCandidateIsTried) {
     }
     for (size_t t = 0; t < 4; ++t) at_one[t] += best[t] >= 1;
   }
+  std::printf("fault verdicts %d/%d; score >= 1: outer %d, inner %d, rolling element %d, cage %d\n",
+              faults, kRecords, at_one[0], at_one[1], at_one[2], at_one[3]);
   EXPECT_LE(faults, 3);
   const double bound = 0.1 + 3 * std::sqrt(0.1 * 0.9 / kRecords);
   for (size_t t = 0; t < 4; ++t) {
