@@ -23,6 +23,8 @@ const char* ToString(SpallSizeRefusal refusal) {
       return "events_not_resolved";
     case SpallSizeRefusal::kNoDoubleEvent:
       return "no_double_event";
+    case SpallSizeRefusal::kWithinRinging:
+      return "within_ringing";
   }
   return "unknown";
 }
@@ -72,7 +74,9 @@ std::vector<double> Autocorrelation(const std::vector<double>& e, int max_lag) {
   return r;
 }
 
+// The race fault of a race verdict (an inconclusive one sizes nothing: which race is unknown).
 const FaultFamily* RaceFault(const Diagnosis& d) {
+  if (d.verdict != Verdict::kOuterRace && d.verdict != Verdict::kInnerRace) return nullptr;
   for (const FaultFamily& f : d.families) {
     if (f.status == FamilyStatus::kClear &&
         (f.type == FaultType::kOuterRace || f.type == FaultType::kInnerRace)) {
@@ -111,11 +115,18 @@ SpallSizeEstimate EstimateSpallSize(const HalfSpectrum& x, int lo, int hi, const
   // The diagnosis's band may be too narrow to part the events (its envelope pulse ~ 1/B): widen
   // it about its centre, doubling, up to the whole record's band.
   const int top = static_cast<int>(x.bins.size());
-  for (int width = hi - lo;; width *= 2) {
+  auto band_of = [&](int width, int* a, int* b) {
     const int centre = (lo + hi) / 2;
-    const int a = std::max(1, centre - width / 2), b = std::min(top, a + width);
-    SpallSizeEstimate e = SizeInBand(x, std::max(1, b - width), b, *fault, s);
-    if (e.refusal != SpallSizeRefusal::kEventsNotResolved || width >= top) return e;
+    *a = std::max(1, centre - width / 2);
+    *b = std::min(top, *a + width);
+    *a = std::max(1, *b - width);
+  };
+  for (int width = hi - lo;; width *= 2) {
+    int a = 0, b = 0;
+    band_of(width, &a, &b);
+    SpallSizeEstimate e = SizeInBand(x, a, b, *fault, s);
+    if (e.refusal == SpallSizeRefusal::kEventsNotResolved && width < top) continue;
+    return e;
   }
 }
 
@@ -156,6 +167,17 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
                   "(best %.3f)",
                   kMinPairCorrelation, s.pair_correlation);
     s.reason = buf;
+    return s;
+  }
+  if (peak < kMinPulsesApart * first_minimum) {
+    s.refusal = SpallSizeRefusal::kWithinRinging;
+    char pulses[16];
+    std::snprintf(pulses, sizeof pulses, "%.1f", kMinPulsesApart);
+    s.reason = "the second event (" + Ms(peak * step) + " after the first) lies within " + pulses +
+               " envelope pulses (" + Ms(first_minimum * step) +
+               " each) of the first: it cannot be told from the " + "band's ringing; the " +
+               Mm(s.surface_speed * peak * step) + " it implies is under what the band resolves (" +
+               Mm(s.surface_speed * kMinPulsesApart * first_minimum * step) + ")";
     return s;
   }
   // The peak between lags by the parabola through its three values.
