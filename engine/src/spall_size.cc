@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "internal/spall_size_detail.h"
+#include "srblab/engine/contact.h"
 
 namespace srblab::engine {
 
@@ -25,6 +26,12 @@ const char* ToString(SpallSizeRefusal refusal) {
       return "no_double_event";
     case SpallSizeRefusal::kWithinRinging:
       return "within_ringing";
+    case SpallSizeRefusal::kRingingEcho:
+      return "ringing_echo";
+    case SpallSizeRefusal::kBelowResolution:
+      return "below_resolution";
+    case SpallSizeRefusal::kUncertain:
+      return "uncertain";
   }
   return "unknown";
 }
@@ -112,6 +119,14 @@ SpallSizeEstimate EstimateSpallSize(const HalfSpectrum& x, int lo, int hi, const
   const bool outer = fault->type == FaultType::kOuterRace;
   const double radius = outer ? OuterRollingRadius(g) : InnerRollingRadius(g);
   s.surface_speed = 2 * std::numbers::pi * fault->found_hz / g.rollers_per_row * radius;
+  // The widest contact the race carries (at the bearing's static capacity, ISO 76): a pit
+  // shorter than its width 2b is bridged, its entry and exit one event.
+  const ContactStiffness stiffness = CalcContactStiffness(g);
+  const double e_eff = EffectiveModulus(g.roller_material, g.ring_material);
+  const double capacity = CalcStaticCapacityLoad(stiffness, e_eff, g.roller_length);
+  s.contact_width =
+      2 * CalcContactEllipse(outer ? stiffness.outer : stiffness.inner, e_eff, capacity)
+              .semi_axis_rolling;
   // The diagnosis's band may be too narrow to part the events (its envelope pulse ~ 1/B): widen
   // it about its centre, doubling, up to the whole record's band.
   const int top = static_cast<int>(x.bins.size());
@@ -143,9 +158,15 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
   const double step = x.n / (x.sample_rate * m), width_hz = (hi - lo) * x.sample_rate / x.n;
   // The pair must be shorter than half the period: beyond, it is the next pair's exit-to-entry.
   const int max_lag = static_cast<int>(0.5 / (fault->found_hz * step));
-  const std::vector<double> r = Autocorrelation(e, std::max(max_lag, 2));
+  // Lags up to a whole period: the ringing's echo at twice the pair's lag is looked for too.
+  const std::vector<double> r = Autocorrelation(e, std::max(2 * max_lag + 2, 4));
   int first_minimum = 1;
   while (first_minimum < max_lag && r[first_minimum + 1] < r[first_minimum]) ++first_minimum;
+  // The shortest length the band and the contact resolve: the band parts events kMinPulsesApart
+  // envelope pulses apart; a pit shorter than the contact's width 2b is bridged by the rolling
+  // element, its entry and exit one event.
+  s.min_length =
+      std::max(s.contact_width, kMinPulsesApart * s.surface_speed * first_minimum * step);
   if (max_lag < 4 || first_minimum >= max_lag - 1) {
     s.refusal = SpallSizeRefusal::kEventsNotResolved;
     s.reason = "the band's envelope pulse (" + Ms(first_minimum * step) +
@@ -175,20 +196,60 @@ SpallSizeEstimate SizeInBand(const HalfSpectrum& x, int lo, int hi, const FaultF
     std::snprintf(pulses, sizeof pulses, "%.1f", kMinPulsesApart);
     s.reason = "the second event (" + Ms(peak * step) + " after the first) lies within " + pulses +
                " envelope pulses (" + Ms(first_minimum * step) +
-               " each) of the first: it cannot be told from the " + "band's ringing; the " +
-               Mm(s.surface_speed * peak * step) + " it implies is under what the band resolves (" +
-               Mm(s.surface_speed * kMinPulsesApart * first_minimum * step) + ")";
+               " each) of the first: it cannot be told from the band's ringing";
     return s;
+  }
+  // A ringing's beats echo at twice the lag; a pair does not. Looked for only where 2Δt lies
+  // clear (a pulse) of the next pair's exit-to-entry lag T − Δt.
+  const int half_pulse = std::max(1, first_minimum / 2), period = 2 * max_lag;
+  if (3 * peak + half_pulse + first_minimum < period &&
+      2 * peak + half_pulse + 1 < static_cast<int>(r.size())) {
+    const auto echo_begin = r.begin() + 2 * peak - half_pulse;
+    const auto echo = std::max_element(echo_begin, r.begin() + 2 * peak + half_pulse + 1);
+    const int at = static_cast<int>(echo - r.begin());
+    const bool local_peak = r[at - 1] <= r[at] && r[at + 1] <= r[at];
+    const double pair_height = r[peak] - background, echo_height = *echo - background;
+    if (local_peak && echo_height >= kRingingEchoShare * pair_height) {
+      s.refusal = SpallSizeRefusal::kRingingEcho;
+      char buf[512];
+      std::snprintf(buf, sizeof buf,
+                    "the events repeat: the autocorrelation peaks at %.3f ms and again at %.3f ms "
+                    "(%.0f %% as high): the beats of the band's ringing (two resonances), not a "
+                    "spall's entry and exit",
+                    peak * step * 1e3, at * step * 1e3, 100 * echo_height / pair_height);
+      s.reason = buf;
+      return s;
+    }
   }
   // The peak between lags by the parabola through its three values.
   const double curvature = r[peak - 1] - 2 * r[peak] + r[peak + 1];
   const double offset = curvature < 0 ? 0.5 * (r[peak - 1] - r[peak + 1]) / curvature : 0;
-  s.refusal = SpallSizeRefusal::kNone;
   s.event_separation = (peak + offset) * step;
   s.length = s.surface_speed * s.event_separation;
   // The band resolves events 1/B apart; each of entry and exit is placed to a quarter of that
   // (their envelopes differ in shape, a step's and an impulse's response): ± 1/(2B) on Δt.
-  s.uncertainty = s.surface_speed / (2 * width_hz);
+  s.resolution = s.surface_speed / (2 * width_hz);
+  // The method's error beyond the resolution, calibrated on simulated spalls (spall_size.h).
+  s.uncertainty = std::hypot(s.resolution, kLengthErrorShare * s.length);
+  if (s.length < s.min_length) {
+    s.refusal = SpallSizeRefusal::kBelowResolution;
+    char pulses[16];
+    std::snprintf(pulses, sizeof pulses, "%.1f", kMinPulsesApart);
+    s.reason = "the " + Mm(s.length) + " the events imply is under what the band and the " +
+               "contact resolve, " + Mm(s.min_length) + ": the larger of " + pulses +
+               " envelope pulses over the race (" +
+               Mm(kMinPulsesApart * s.surface_speed * first_minimum * step) +
+               ") and the Hertz contact's width 2b (" + Mm(s.contact_width) +
+               " at the static capacity), which the rolling element bridges";
+    return s;
+  }
+  if (s.uncertainty > 0.5 * s.length) {
+    s.refusal = SpallSizeRefusal::kUncertain;
+    s.reason = "the " + Mm(s.length) + " the events imply is uncertain by +- " + Mm(s.uncertainty) +
+               ", more than half of it";
+    return s;
+  }
+  s.refusal = SpallSizeRefusal::kNone;
   s.reason = std::string(outer ? "outer" : "inner") + " race spall: entry and exit " +
              Ms(s.event_separation) + " apart at " + MetresPerSecond(s.surface_speed) +
              " over the race: " + Mm(s.length) + " +- " + Mm(s.uncertainty);

@@ -5,6 +5,7 @@
 // (tests/testdata/measured/cwru12k/).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "srblab/engine/bearing.h"
 #include "srblab/engine/diagnosis.h"
+#include "srblab/engine/spall_size.h"
 
 namespace srblab::engine {
 namespace {
@@ -292,6 +295,26 @@ std::vector<double> ReadFloatWav(const std::string& path, double* rate) {
 constexpr int kDevelopmentRaceRight = 14;
 constexpr int kDevelopmentBallRight = 2;
 
+// The SKF 6205-2RS as the benchmark gives it (bench/diagnose_records.cc): 9 balls of 7.94 mm on
+// a 39.04 mm pitch, no contact angle; the rest of the geometry the engine's defaults.
+BearingGeometry Skf6205Geometry() {
+  BearingGeometry g;
+  g.name = "6205-2RS";
+  g.rows = 1;
+  g.rollers_per_row = 9;
+  g.roller_diameter = 7.94e-3;
+  g.pitch_diameter = 39.04e-3;
+  g.contact_angle = 0;
+  return g;
+}
+
+// The spall sizes reported on the development set when the refusals and the calibration of
+// docs/SIGNALS.md §3 were written: 3 lengths, 1 holding the EDM pit's diameter within 2σ (or
+// 0.1 mm). Issue 24's target (90 %) is not met there (docs/DIAGNOSIS.md, "Limits"); a floor and
+// a ceiling that a change must not cross without saying so.
+constexpr int kDevelopmentSpallHolds = 1, kDevelopmentSpallMisses = 2;
+constexpr double kMetresPerInch = 0.0254, kSpallSizeFloor = 0.1e-3;
+
 // The development set: each record's verdict with the defaults. A regression guard, not a
 // tuning target (the thresholds are statistical, fault_families.h and diagnosis.h): no verdict
 // names the wrong part, and at least the share right when this test was written stays right.
@@ -300,6 +323,7 @@ TEST(DiagnoseDevelopmentSet, NoVerdictNamesTheWrongPartAndTheRightShareHolds) {
   std::string line;
   std::getline(index, line);
   int records = 0, race = 0, race_right = 0, ball = 0, ball_right = 0, wrong_part = 0;
+  int sized = 0, sized_hold = 0, refused = 0;
   while (std::getline(index, line)) {
     std::stringstream ss(line);
     std::vector<std::string> c;
@@ -310,7 +334,25 @@ TEST(DiagnoseDevelopmentSet, NoVerdictNamesTheWrongPartAndTheRightShareHolds) {
         ReadFloatWav(std::string(SRBLAB_TESTDATA_DIR) + "/measured/cwru12k/" + c[0], &rate);
     ASSERT_GT(x.size(), 100000u) << c[0];
     ASSERT_EQ(rate, 12000) << c[0];
-    const Diagnosis d = Diagnose(std::move(x), rate, Skf6205(std::stod(c[5])));
+    DiagnosisSpec spec;
+    spec.signal = std::move(x);
+    spec.sample_rate = rate;
+    spec.frequencies = Skf6205(std::stod(c[5]));
+    spec.geometry = Skf6205Geometry();
+    const Diagnosis d = DiagnoseSignal(spec);
+    if (d.spall_size && d.spall_size->IsEstimated()) {
+      const SpallSizeEstimate& s = *d.spall_size;
+      const double truth_m = std::stod(c[2]) * kMetresPerInch;
+      const bool holds =
+          std::abs(s.length - truth_m) <= std::max(2 * s.uncertainty, kSpallSizeFloor);
+      ++sized;
+      sized_hold += holds;
+      EXPECT_LE(s.uncertainty, 0.5 * s.length) << c[0];
+      std::printf("%s: %.2f +- %.2f mm, true %.2f mm: %s\n", c[0].c_str(), s.length * 1e3,
+                  s.uncertainty * 1e3, truth_m * 1e3, holds ? "holds" : "misses");
+    } else if (d.spall_size && d.spall_size->refusal != SpallSizeRefusal::kNoRaceFault) {
+      ++refused;
+    }
     const std::string verdict = ToString(d.verdict), truth = c[1];
     ++records;
     if (IsFault(d.verdict) && verdict != truth) {
@@ -330,6 +372,10 @@ TEST(DiagnoseDevelopmentSet, NoVerdictNamesTheWrongPartAndTheRightShareHolds) {
   EXPECT_EQ(wrong_part, 0);
   EXPECT_GE(race_right, kDevelopmentRaceRight) << race_right << " of " << race;
   EXPECT_GE(ball_right, kDevelopmentBallRight) << ball_right << " of " << ball;
+  std::printf("spall sizes: %d reported, %d hold within 2 sigma (or 0.1 mm), %d refused\n", sized,
+              sized_hold, refused);
+  EXPECT_GE(sized_hold, kDevelopmentSpallHolds);
+  EXPECT_LE(sized - sized_hold, kDevelopmentSpallMisses);
 }
 
 }  // namespace

@@ -31,10 +31,16 @@ enum class SpallSizeRefusal {
   kWithinRinging,      // the second event lies within kMinPulsesApart envelope pulses of the
                        // first: it cannot be told from the band's own ringing, and the length
                        // it implies is under what the band resolves
+  kRingingEcho,        // the autocorrelation peaks again at twice the lag: the events repeat
+                       // like the beats of the band's ringing (two resonances), not a pair
+  kBelowResolution,    // the implied length is under min_length, what the band and the contact
+                       // resolve: the Hertz contact's width 2b (the rolling element bridges a
+                       // shorter pit) or kMinPulsesApart envelope pulses over the race
+  kUncertain,          // the calibrated uncertainty exceeds half the length
 };
 
 // "", "no_race_fault", "varying_speed", "events_not_resolved", "no_double_event",
-// "within_ringing".
+// "within_ringing", "ringing_echo", "below_resolution", "uncertain".
 const char* ToString(SpallSizeRefusal refusal);
 
 // The weaker event's share of the pair's correlation that counts as a visible double event:
@@ -48,6 +54,24 @@ inline constexpr double kMinPairCorrelation = 0.05;
 // own shape.
 inline constexpr double kMinPulsesApart = 1.5;
 
+// The echo at twice the pair's lag that marks a ringing's beats: a peak there (within half an
+// envelope pulse of 2Δt) standing at least this share of the pair's own peak above the median.
+// An entry–exit pair has no event at 2Δt (the next pair is a period away), while two resonances
+// of spacing Δf in the band beat at 1/Δf, 2/Δf, ... with the squared envelope falling by
+// e^(−2ζω/Δf) per beat: above ½ for lightly damped modes (ζ ≤ 0.018 at 3 kHz, Δf = 1 kHz); a
+// more damped pair of modes gives no echo and is left to kMinPulsesApart and min_length.
+inline constexpr double kRingingEchoShare = 0.5;
+// The method's error on the length, as a share of it, beyond the band's time resolution:
+//   σ = sqrt((v / (2B))² + (kLengthErrorShare · L)²).
+// Fitted on simulated spalls through the sensor model (tests/engine/spall_size_sensor_test.cc,
+// SpallSizeSensor.DISABLED_FitsTheLengthErrorShare: 2–6 mm, both races, 750 and 1500 rpm, two
+// modes of 2.5–4.4 kHz, SNR 10–20 dB, 5 seeds): the smallest share that puts every reported
+// length of the grid within 2σ of the truth; never on measured records. The fit gives 0: on
+// that grid the error of a resolved pair stays within twice the resolution. What the
+// resolution does not cover is a false pair (a 1 mm spall read as 4 mm, the CWRU pits read as
+// 1–2 mm), and no share of the length covers that: it is for the refusals to catch.
+inline constexpr double kLengthErrorShare = 0;
+
 struct SpallSizeEstimate {
   SpallSizeRefusal refusal = SpallSizeRefusal::kNoRaceFault;
   std::string reason;  // in words, for a refusal or an estimate
@@ -55,7 +79,11 @@ struct SpallSizeEstimate {
   double event_separation = 0;  // Δt, in s
   double surface_speed = 0;     // v, in m/s
   double length = 0;            // L, in m
-  double uncertainty = 0;       // ± in m: v / (2B), B the band's width
+  double uncertainty = 0;       // ± in m (1σ): sqrt(resolution² + (kLengthErrorShare L)²)
+  double resolution = 0;        // v / (2B), in m: the band's time resolution over the race
+  double contact_width = 0;     // 2b of the race's Hertz contact at its static capacity, in m
+  double min_length = 0;        // the shortest length the band and the contact resolve, in m:
+                                // max(contact_width, kMinPulsesApart × v × envelope pulse)
   double pair_correlation = 0;  // the pair's peak over the zero lag
   // The band whose squared envelope was correlated, in Hz: the diagnosis's, widened about its
   // centre (doubling) until its envelope pulse parts the events.
