@@ -11,6 +11,8 @@
 
 #include "srblab/engine/diagnosis.h"
 #include "srblab/engine/force_profile.h"
+#include "srblab/engine/kinematics.h"
+#include "srblab/engine/sensor.h"
 #include "srblab/engine/signal_analysis.h"
 
 namespace srblab::engine {
@@ -151,6 +153,34 @@ TEST(SpallSize, LengthsThroughAResonanceWithinTolerance) {
     EXPECT_NEAR(s.length, truth, kNoisyTolerance * truth) << s.reason;
     EXPECT_LE(std::abs(s.length - truth), s.uncertainty) << s.reason;
   }
+}
+
+// No spall, one impact per roller pass (an impulse train at BPFO) ringing two lightly damped
+// modes 1 kHz apart (ζ = 0.005 at 3 and 4 kHz): the squared envelope beats at 1 ms, a peak of
+// the autocorrelation at 1 ms that a spall's entry and exit would make too, but it echoes at
+// 2 ms, e^(−2ζω · 1 ms) ≈ 0.8 as high, where a pair makes nothing: refused as the ringing.
+TEST(SpallSize, TheBeatsOfTwoLightlyDampedModesAreNotASpall) {
+  const double rpm = 1500, fs = 50000;
+  SignalAnalysisSpec a;
+  a.sample_rate = fs;
+  a.speeds.inner = rpm * 2 * pi / 60;
+  a.prewhitening = Prewhitening::kNone;
+  a.band = FrequencyBand{.low_hz = 2500, .high_hz = 4500};  // both modes, as a user would set it
+  const double bpfo = CalcCharacteristicFrequencies(a.bearing, a.speeds).bpfo_hz;
+  std::vector<double> impulses(static_cast<size_t>(fs * 1.0), 0.0);
+  for (double t = 0.001; t * fs < impulses.size(); t += 1 / bpfo) impulses[std::lround(t * fs)] = 1;
+  a.signal.assign(impulses.size(), 0.0);
+  for (double fn : {3000.0, 4000.0}) {
+    const std::vector<double> y =
+        FilterThroughMode(impulses, fs, {.frequency = fn, .damping_ratio = 0.005, .peak_gain = 1});
+    for (size_t i = 0; i < y.size(); ++i) a.signal[i] += y[i];
+  }
+  double power = 0;
+  for (double v : a.signal) power += v * v / static_cast<double>(a.signal.size());
+  const std::vector<double> noise = GaussianNoise(a.signal.size(), 0.1 * std::sqrt(power), 7);
+  for (size_t i = 0; i < noise.size(); ++i) a.signal[i] += noise[i];
+  const SpallSizeEstimate s = SizeOf(a);
+  EXPECT_EQ(s.refusal, SpallSizeRefusal::kRingingEcho) << s.reason;
 }
 
 // The validation table of docs/SIGNALS.md §3, printed by
