@@ -3,9 +3,10 @@ file(GLOB SRBLAB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_b
 if(SRBLAB_BENCH_SOURCES)
   add_executable(srblab_bench ${SRBLAB_BENCH_SOURCES})
   target_link_libraries(srblab_bench PRIVATE srblab::engine srblab::render srblab::api
-    srblab::server PkgConfig::FFTW3 benchmark::benchmark_main)
+    srblab::http PkgConfig::FFTW3 benchmark::benchmark_main)
   # The request-path benchmark times the server's private stored-result form.
-  target_include_directories(srblab_bench PRIVATE ${PROJECT_SOURCE_DIR}/server)
+  target_include_directories(srblab_bench PRIVATE ${PROJECT_SOURCE_DIR}/server/store
+  ${PROJECT_SOURCE_DIR}/server/http)
   # The diagnosis benchmark reads a measured record from tests/testdata/measured.
   target_compile_definitions(srblab_bench PRIVATE SRBLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

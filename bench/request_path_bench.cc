@@ -12,7 +12,7 @@
 #include <string>
 
 #include "srblab/api/service.h"
-#include "srblab/server/run_store.h"
+#include "srblab/store/run_store.h"
 #include "stored_result.h"
 
 namespace srblab::server {

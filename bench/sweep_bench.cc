@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "srblab/api/service.h"
-#include "srblab/server/job_pool.h"
+#include "srblab/jobs/job_pool.h"
 
 namespace srblab::server {
 namespace {

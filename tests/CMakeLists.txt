@@ -1,4 +1,5 @@
 include(GoogleTest)
+find_package(Python3 COMPONENTS Interpreter)
 
 # One test executable per layer; each *_test.cc in the folder is one unit's tests.
 function(srblab_add_test_suite name dir)
@@ -38,22 +39,43 @@ target_include_directories(srblab_api_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 srblab_test_optimisation(srblab_engine_tests -O1)
 srblab_test_optimisation(srblab_render_tests -O1)
 srblab_test_optimisation(srblab_api_tests -O0)
-if(TARGET srblab::server)
-  srblab_add_test_suite(srblab_server_tests server srblab::server PkgConfig::HTTPLIB
-                        PkgConfig::LIBPQ)
-  # The connection gate's framing and stream are private to server/ and tested directly.
-  target_include_directories(srblab_server_tests PRIVATE ${PROJECT_SOURCE_DIR}/server)
-  srblab_test_optimisation(srblab_server_tests -O0)
-  # Fault tests (SIGKILL, SIGTERM, startup errors) run the real binary as a child process.
-  if(TARGET srblab)
-    target_compile_definitions(srblab_server_tests PRIVATE SRBLAB_BINARY="$<TARGET_FILE:srblab>")
-    add_dependencies(srblab_server_tests srblab)
-  endif()
+# server/'s rooms (docs/DESIGN.md): each suite links its room and what is below it, nothing
+# above. The store suite builds without httplib (a test checks its link line); the jobs suite
+# without the HTTP front or the pages; the web suite renders pages from plain values.
+srblab_add_test_suite(srblab_store_tests store srblab::store PkgConfig::LIBPQ SQLite::SQLite3)
+# The stored-result form is private to the store and tested directly.
+target_include_directories(srblab_store_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/store)
+srblab_add_test_suite(srblab_jobs_tests jobs srblab::jobs PkgConfig::LIBPQ SQLite::SQLite3)
+target_include_directories(srblab_jobs_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/store)
+srblab_add_test_suite(srblab_web_tests web srblab::web)
+srblab_add_test_suite(srblab_http_tests http srblab::http PkgConfig::HTTPLIB PkgConfig::LIBPQ)
+# The connection gate's framing and stream are private to http/ and tested directly.
+target_include_directories(srblab_http_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/http
+  ${CMAKE_CURRENT_SOURCE_DIR}/store ${CMAKE_CURRENT_SOURCE_DIR}/jobs)
+srblab_add_test_suite(srblab_cli_tests cli srblab::cli PkgConfig::HTTPLIB)
+target_include_directories(srblab_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/http
+  ${CMAKE_CURRENT_SOURCE_DIR}/store)
+foreach(suite srblab_store_tests srblab_jobs_tests srblab_web_tests srblab_http_tests
+        srblab_cli_tests)
+  srblab_test_optimisation(${suite} -O0)
+endforeach()
+# Fault tests (SIGKILL, SIGTERM, startup errors) run the real binary as a child process.
+if(TARGET srblab)
+  target_compile_definitions(srblab_http_tests PRIVATE SRBLAB_BINARY="$<TARGET_FILE:srblab>")
+  add_dependencies(srblab_http_tests srblab)
+endif()
+# No room includes a room above it or httplib outside http/ and cli/ (the sources), and the
+# store's, the jobs' and the pages' suites load no httplib (their binaries' NEEDED entries).
+
+if(Python3_FOUND)
+  add_test(NAME Rooms.IncludeAndLinkOnlyWhatIsBelow
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/rooms_test.py
+                   ${PROJECT_SOURCE_DIR}/server store=$<TARGET_FILE:srblab_store_tests>
+                   jobs=$<TARGET_FILE:srblab_jobs_tests> web=$<TARGET_FILE:srblab_web_tests>)
 endif()
 
 # The Docker runtime stage must carry every shared library the built binary needs.
 # The image ships a Release binary: a sanitized one links libasan/libubsan on purpose.
-find_package(Python3 COMPONENTS Interpreter)
 if(TARGET srblab AND NOT SRBLAB_SANITIZE)
   if(Python3_FOUND)
     add_test(NAME Deploy.RuntimePackagesCoverEveryLibraryOfTheBinary
@@ -65,12 +87,15 @@ endif()
 # The PostgreSQL backend against a real server that with_postgres.sh starts (initdb in a temp
 # dir, free loopback port) and always stops. In a plain run those cases skip with the reason;
 # here a skip is a failure (the server was meant to be there).
-if(TARGET srblab_server_tests)
+if(TARGET srblab_store_tests)
   add_test(NAME RunStoreContract.PostgreSQL
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/with_postgres.sh
-                   $<TARGET_FILE:srblab_server_tests> --gtest_filter=*/PostgreSQL:OpenRunStore.*)
-  set_tests_properties(RunStoreContract.PostgreSQL PROPERTIES TIMEOUT 300
-                       FAIL_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+                   $<TARGET_FILE:srblab_store_tests> --gtest_filter=*/PostgreSQL:OpenRunStore.*)
+  add_test(NAME CrossReplicaCancel.PostgreSQL
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/with_postgres.sh
+                   $<TARGET_FILE:srblab_jobs_tests> --gtest_filter=*/PostgreSQL)
+  set_tests_properties(RunStoreContract.PostgreSQL CrossReplicaCancel.PostgreSQL PROPERTIES
+                       TIMEOUT 300 FAIL_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
 if(TARGET srblab AND Python3_FOUND)
   add_test(NAME Deploy.TwoReplicasShareOnePostgreSQL
@@ -92,7 +117,7 @@ endif()
 # (the flac encoder, scripts/install-deps.sh): each gives its known verdict at its true line.
 if(TARGET srblab AND Python3_FOUND)
   add_test(NAME Diagnose.MeasuredRecordsThroughEveryMediaType
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/server/measured_records_test.py
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/http/measured_records_test.py
                    $<TARGET_FILE:srblab> ${CMAKE_CURRENT_SOURCE_DIR}/testdata)
   set_tests_properties(Diagnose.MeasuredRecordsThroughEveryMediaType PROPERTIES TIMEOUT 300)
 endif()
@@ -117,7 +142,7 @@ endif()
 # per-address cap above 500, so that the gate holds all of them; the trickle case with a 3 s
 # header deadline), and through Debian's nginx with deploy/nginx/srblab.conf.template and the
 # srblab settings of deploy/compose.yaml (its real 10 s deadlines). Latency figures of the
-# Release binary: not in sanitized builds (tests/server/connection_gate_test.cc runs there).
+# Release binary: not in sanitized builds (tests/http/connection_gate_test.cc runs there).
 # Each alone (RUN_SERIAL: other tests on the two cores would be measured too), 12-15 s each.
 if(TARGET srblab AND Python3_FOUND AND NOT SRBLAB_SANITIZE)
   set(hostile ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/bench/hostile_clients.py

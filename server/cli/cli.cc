@@ -1,0 +1,507 @@
+// The srblab command line (cli.h): argument parsing, `serve` with signal handling, `run`.
+#include "srblab/cli/cli.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "srblab/api/service.h"
+#include "srblab/http/plot_png.h"
+#include "srblab/http/request_fields.h"
+#include "srblab/jobs/job_pool.h"
+#include "srblab/store/run_store.h"
+#include "srblab/web/links.h"
+
+namespace srblab::server {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kMaxPort = 65535;
+constexpr int kMaxWorkers = 1024;
+constexpr int kMaxQueue = 100000;
+constexpr int kMaxRetainedRuns = 100000000;
+constexpr int kMaxStoreMb = 1 << 24;  // 16 TiB
+constexpr int kMaxTimeoutS = 3600;
+constexpr int kMaxConnections = 1 << 20;
+constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
+
+int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
+  static const std::regex kInt("[0-9]{1,9}");
+  if (!std::regex_match(text, kInt)) {
+    throw UsageError(flag + " wants an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + text + "'");
+  }
+  const int v = std::stoi(text);
+  if (v < lo || v > hi) {
+    throw UsageError(flag + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "], got " + text);
+  }
+  return v;
+}
+
+// Splits "--flag=value" and "--flag value"; returns false when args[i] is not `flag`.
+bool TakeValue(const std::vector<std::string>& args, std::size_t& i, const std::string& flag,
+               std::string* value) {
+  const std::string& a = args[i];
+  if (a == flag) {
+    if (i + 1 >= args.size()) throw UsageError(flag + " needs a value");
+    *value = args[++i];
+    return true;
+  }
+  if (a.rfind(flag + "=", 0) == 0) {
+    *value = a.substr(flag.size() + 1);
+    return true;
+  }
+  return false;
+}
+
+std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFile(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+// Plot and table names come from api/, but they become file names here: keep them plain.
+bool SafeName(const std::string& name) {
+  static const std::regex kName("[A-Za-z0-9_-]{1,64}");
+  return std::regex_match(name, kName);
+}
+
+// "diagnose": the routes that take a signal file of this type, for the usage message.
+std::string RouteNamesAccepting(api::MediaType type) {
+  std::string names;
+  for (const api::RouteInfo& r : api::ComputeRoutes()) {
+    if (Accepts(r.accepts, type)) names += (names.empty() ? "" : ", ") + r.name;
+  }
+  return names;
+}
+
+// The connection gate's settings (http_server.h), each as a flag and an environment variable.
+struct ConnectionSetting {
+  const char* flag;
+  const char* env;
+  int lo, hi;
+  void (*set)(ServerOptions&, int);
+};
+
+constexpr ConnectionSetting kConnectionSettings[] = {
+    {"--header-timeout", "SRBLAB_HEADER_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.header_timeout = std::chrono::seconds(v); }},
+    {"--body-timeout", "SRBLAB_BODY_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.body_timeout = std::chrono::seconds(v); }},
+    {"--body-min-rate", "SRBLAB_BODY_MIN_RATE", 1, kMaxBodyRateKib,
+     [](ServerOptions& o, int v) { o.body_min_rate_kib = v; }},
+    {"--keep-alive-timeout", "SRBLAB_KEEP_ALIVE_TIMEOUT", 1, kMaxTimeoutS,
+     [](ServerOptions& o, int v) { o.keep_alive_timeout = std::chrono::seconds(v); }},
+    {"--max-connections", "SRBLAB_MAX_CONNECTIONS", 0, kMaxConnections,
+     [](ServerOptions& o, int v) { o.max_connections = v; }},
+    {"--max-connections-per-address", "SRBLAB_MAX_CONNECTIONS_PER_ADDRESS", 0, kMaxConnections,
+     [](ServerOptions& o, int v) { o.max_connections_per_address = v; }},
+};
+
+template <typename Env>
+void ParseConnectionEnv(const Env& env, ServerOptions& o) {
+  for (const ConnectionSetting& s : kConnectionSettings) {
+    if (auto v = env(s.env); !v.empty()) s.set(o, ParseInt(s.env, v, s.lo, s.hi));
+  }
+}
+
+bool TakeConnectionFlag(const std::vector<std::string>& args, std::size_t& i, ServerOptions& o) {
+  for (const ConnectionSetting& s : kConnectionSettings) {
+    std::string v;
+    if (TakeValue(args, i, s.flag, &v)) {
+      s.set(o, ParseInt(s.flag, v, s.lo, s.hi));
+      return true;
+    }
+  }
+  return false;
+}
+
+// The signal media type of a request file, by its extension (.csv, .wav, .flac).
+std::optional<api::MediaType> SignalFileType(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".csv") return api::MediaType::kCsv;
+  if (ext == ".wav") return api::MediaType::kWav;
+  if (ext == ".flac") return api::MediaType::kFlac;
+  return std::nullopt;
+}
+
+int Serve(const ServerOptions& options) {
+  // Block the signals before any thread exists so that only the waiting thread receives them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  std::unique_ptr<HttpServer> server;
+  try {
+    server = std::make_unique<HttpServer>(options);
+    server->Bind();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "srblab: %s\n", e.what());
+    return 1;
+  }
+  // The store URL may hold a password: say only which kind it is.
+  const std::string store = options.store.empty() || options.store == "sqlite"
+                                ? "data dir " + options.data_dir.string()
+                                : std::string("store postgresql");
+  std::printf("srblab %s listening on http://%s:%d (%s)\n", Version(), options.host.c_str(),
+              server->port(), store.c_str());
+  std::fflush(stdout);
+  const HttpServer::ConnectionLimits limits = server->connection_limits();
+  const std::string per_address =
+      limits.max_connections_per_address > 0
+          ? std::to_string(limits.max_connections_per_address) + " per address"
+          : std::string("no per-address cap");
+  std::fprintf(stderr, "srblab: up to %d connections (%s); open-file limit %llu%s\n",
+               limits.max_connections, per_address.c_str(),
+               static_cast<unsigned long long>(limits.open_files),
+               limits.open_files > limits.open_files_before
+                   ? (" (raised from " + std::to_string(limits.open_files_before) + ")").c_str()
+                   : "");
+  if (options.max_connections > limits.max_connections) {
+    std::fprintf(stderr,
+                 "srblab: --max-connections %d lowered to %d to stay below the open-file "
+                 "limit\n",
+                 options.max_connections, limits.max_connections);
+  }
+
+  std::atomic<bool> serving_done{false};
+  std::thread waiter([&] {
+    int count = 0;
+    for (;;) {
+      int sig = 0;
+      if (sigwait(&signals, &sig) != 0) continue;
+      if (serving_done) return;
+      if (++count == 1) {
+        std::fprintf(stderr, "srblab: %s: draining (again to exit at once)\n",
+                     sig == SIGTERM ? "SIGTERM" : "SIGINT");
+        server->Stop();
+      } else {
+        std::fprintf(stderr, "srblab: second signal: exiting without draining\n");
+        std::_Exit(130);
+      }
+    }
+  });
+  server->Serve();
+  serving_done = true;
+  pthread_kill(waiter.native_handle(), SIGTERM);  // wakes the waiter if no signal came
+  waiter.join();
+  server.reset();
+  std::fprintf(stderr, "srblab: stopped\n");
+  return 0;
+}
+
+}  // namespace
+
+std::string UsageText() {
+  return R"(srblab: spherical roller bearing calculator
+
+usage:
+  srblab serve [--host 127.0.0.1] [--port 8080] [--data-dir ./data] [--workers N]
+               [--queue N] [--http-threads N] [--token T] [--cors ORIGIN]
+               [--drain-timeout SECONDS] [--read-timeout SECONDS]
+               [--write-timeout SECONDS] [--keep-alive-timeout SECONDS]
+               [--header-timeout SECONDS] [--body-timeout SECONDS] [--body-min-rate KIB_PER_S]
+               [--max-connections N] [--max-connections-per-address N]
+               [--store sqlite|postgresql://...]
+               [--instance NAME] [--max-runs N] [--max-store-mb MB] [--quiet]
+      HTTP service. --port 0 picks a free port (printed on stdout). --store sqlite (the
+      default) keeps runs in DATA_DIR/srblab.db; --store postgresql://user:pass@host/db
+      shares them between replicas, each with its own --instance name (default: hostname).
+      --max-runs / --max-store-mb evict the oldest finished, unpinned runs beyond that many
+      runs or MiB (0: no limit, the default); their URLs then answer 410.
+      Connections wait in an event loop until a request is whole: its head must arrive within
+      --header-timeout (10) of its first byte and its body within --body-timeout (10) plus
+      its size at --body-min-rate KiB/s (64), else 408; an idle connection is closed after
+      --keep-alive-timeout (5). At most --max-connections (0: 4096, below the open-file
+      limit) are held, --max-connections-per-address (64; 0: no cap, behind a front) from
+      one address, else 503.
+      Environment: SRBLAB_HOST, SRBLAB_PORT, SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE,
+      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
+      SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT, SRBLAB_BODY_MIN_RATE,
+      SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS, SRBLAB_MAX_CONNECTIONS_PER_ADDRESS
+      (flags win).
+      SIGTERM/SIGINT drain and exit 0.
+  srblab run REQUEST.json --out DIR [--route NAME]
+  srblab run SIGNAL.csv|.wav|.flac --route diagnose --out DIR [--set NAME=VALUE ...]
+      One computation without HTTP: writes DIR/result.json, every CSV and PNG, and prints
+      their paths. REQUEST.json is {"route": "force-profile", "request": {...}} or a bare
+      request body with --route. A signal file takes the request's other fields from --set,
+      as the HTTP route takes them from query parameters (--set speed_rpm=1796
+      --set bearing.rows=1).
+  srblab run --dataset SPEC.json --out DIR
+  srblab run --dataset SPEC.json --shard I/N [--store sqlite|postgresql://...] [--data-dir D]
+      A POST /v1/datasets request: DIR/archive.tar (signals and manifest.csv), or, with
+      --shard, archive parts I, I+N, I+2N, ... written into the shared store, where the
+      server streams them in order (GET /v1/runs/{id}/archive.tar). Kubernetes:
+      --shard $JOB_COMPLETION_INDEX/N in an Indexed Job (docs/DEPLOY.md).
+  srblab version
+  srblab --help
+)";
+}
+
+ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetEnv& getenv) {
+  ServerOptions o;
+  auto env = [&](const char* name) -> std::string {
+    const char* v = getenv ? getenv(name) : nullptr;
+    return v ? v : "";
+  };
+  if (auto v = env("SRBLAB_HOST"); !v.empty()) o.host = v;
+  if (auto v = env("SRBLAB_PORT"); !v.empty()) o.port = ParseInt("SRBLAB_PORT", v, 0, kMaxPort);
+  if (auto v = env("SRBLAB_DATA_DIR"); !v.empty()) o.data_dir = v;
+  if (auto v = env("SRBLAB_WORKERS"); !v.empty()) {
+    o.workers = ParseInt("SRBLAB_WORKERS", v, 1, kMaxWorkers);
+  }
+  if (auto v = env("SRBLAB_QUEUE"); !v.empty()) o.queue = ParseInt("SRBLAB_QUEUE", v, 0, kMaxQueue);
+  if (auto v = env("SRBLAB_TOKEN"); !v.empty()) o.token = v;
+  if (auto v = env("SRBLAB_CORS"); !v.empty()) o.cors_origin = v;
+  if (auto v = env("SRBLAB_STORE"); !v.empty()) o.store = v;
+  if (auto v = env("SRBLAB_INSTANCE"); !v.empty()) o.instance = v;
+  if (auto v = env("SRBLAB_MAX_RUNS"); !v.empty()) {
+    o.max_runs = ParseInt("SRBLAB_MAX_RUNS", v, 0, kMaxRetainedRuns);
+  }
+  if (auto v = env("SRBLAB_MAX_STORE_MB"); !v.empty()) {
+    o.max_store_mb = ParseInt("SRBLAB_MAX_STORE_MB", v, 0, kMaxStoreMb);
+  }
+  ParseConnectionEnv(env, o);
+
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string v;
+    if (TakeValue(args, i, "--host", &v)) {
+      if (v.empty()) throw UsageError("--host must not be empty");
+      o.host = v;
+    } else if (TakeValue(args, i, "--port", &v)) {
+      o.port = ParseInt("--port", v, 0, kMaxPort);
+    } else if (TakeValue(args, i, "--data-dir", &v)) {
+      if (v.empty()) throw UsageError("--data-dir must not be empty");
+      o.data_dir = v;
+    } else if (TakeValue(args, i, "--workers", &v)) {
+      o.workers = ParseInt("--workers", v, 1, kMaxWorkers);
+    } else if (TakeValue(args, i, "--queue", &v)) {
+      o.queue = static_cast<std::size_t>(ParseInt("--queue", v, 0, kMaxQueue));
+    } else if (TakeValue(args, i, "--http-threads", &v)) {
+      o.http_threads = ParseInt("--http-threads", v, 1, kMaxWorkers);
+    } else if (TakeValue(args, i, "--token", &v)) {
+      o.token = v;
+    } else if (TakeValue(args, i, "--cors", &v)) {
+      o.cors_origin = v;
+    } else if (TakeValue(args, i, "--drain-timeout", &v)) {
+      o.drain_timeout = std::chrono::seconds(ParseInt("--drain-timeout", v, 0, 86400));
+    } else if (TakeValue(args, i, "--read-timeout", &v)) {
+      o.read_timeout = std::chrono::seconds(ParseInt("--read-timeout", v, 1, 3600));
+    } else if (TakeValue(args, i, "--write-timeout", &v)) {
+      o.write_timeout = std::chrono::seconds(ParseInt("--write-timeout", v, 1, 3600));
+    } else if (TakeConnectionFlag(args, i, o)) {
+      continue;
+    } else if (TakeValue(args, i, "--store", &v)) {
+      if (v.empty()) throw UsageError("--store must not be empty (sqlite or postgresql://...)");
+      o.store = v;
+    } else if (TakeValue(args, i, "--instance", &v)) {
+      if (v.empty()) throw UsageError("--instance must not be empty");
+      o.instance = v;
+    } else if (TakeValue(args, i, "--max-runs", &v)) {
+      o.max_runs = ParseInt("--max-runs", v, 0, kMaxRetainedRuns);
+    } else if (TakeValue(args, i, "--max-store-mb", &v)) {
+      o.max_store_mb = ParseInt("--max-store-mb", v, 0, kMaxStoreMb);
+    } else if (args[i] == "--quiet") {
+      o.log_requests = false;
+    } else {
+      throw UsageError("serve: unknown argument '" + args[i] + "'");
+    }
+  }
+  return o;
+}
+
+RunOptions ParseRunOptions(const std::vector<std::string>& args) {
+  RunOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string v;
+    if (TakeValue(args, i, "--out", &v)) {
+      o.out_dir = v;
+    } else if (TakeValue(args, i, "--route", &v)) {
+      o.route = v;
+    } else if (TakeValue(args, i, "--dataset", &v)) {
+      o.dataset = true;
+      o.request_file = v;
+    } else if (TakeValue(args, i, "--shard", &v)) {
+      const auto slash = v.find('/');
+      if (slash == std::string::npos) throw UsageError("--shard wants I/N, got '" + v + "'");
+      o.shard_count = ParseInt("--shard", v.substr(slash + 1), 1, 1000000);
+      o.shard_index = ParseInt("--shard", v.substr(0, slash), 0, o.shard_count - 1);
+    } else if (TakeValue(args, i, "--store", &v)) {
+      o.store = v;
+    } else if (TakeValue(args, i, "--data-dir", &v)) {
+      o.data_dir = v;
+    } else if (TakeValue(args, i, "--set", &v)) {
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw UsageError("--set wants NAME=VALUE, got '" + v + "'");
+      }
+      o.fields.emplace(v.substr(0, eq), v.substr(eq + 1));
+    } else if (!args[i].empty() && args[i][0] == '-') {
+      throw UsageError("run: unknown flag '" + args[i] + "'");
+    } else if (o.request_file.empty()) {
+      o.request_file = args[i];
+    } else {
+      throw UsageError("run: one request file only (got '" + args[i] + "' too)");
+    }
+  }
+  if (o.request_file.empty()) throw UsageError("run: which request file?");
+  if (o.shard_count > 0 && !o.dataset) throw UsageError("run: --shard is for --dataset");
+  if (o.out_dir.empty() && o.shard_count == 0) throw UsageError("run: --out DIR is required");
+  return o;
+}
+
+std::vector<std::filesystem::path> RunRequestFile(const RunOptions& options,
+                                                  const std::function<void(double)>& progress) {
+  const std::string text = ReadFile(options.request_file);
+  json body;
+  json reference;  // an example's printed values, drawn over its plot (docs/VALIDATION.md)
+  std::string route = options.route;
+  if (const auto type = SignalFileType(options.request_file)) {
+    if (route.empty() || !Accepts(api::FindRoute(route).accepts, *type)) {
+      throw UsageError("run: a " + options.request_file.extension().string() +
+                       " signal needs --route with one of: " + RouteNamesAccepting(*type));
+    }
+    body = api::SignalRequestFromBody(*type, text, FieldsFromParameters(options.fields));
+  } else {
+    if (!options.fields.empty()) throw UsageError("run: --set is for .csv, .wav and .flac signals");
+    try {
+      body = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw api::ApiError(400, "invalid_json",
+                          options.request_file.string() + " is not valid JSON (byte " +
+                              std::to_string(e.byte) + ")");
+    }
+    const bool wrapped = body.is_object() && body.contains("route") && body.contains("request") &&
+                         body["route"].is_string();
+    if (wrapped) {
+      const std::string file_route = body["route"];
+      if (!route.empty() && route != file_route) {
+        throw UsageError("run: --route " + route + " but the file says " + file_route);
+      }
+      route = file_route;
+      if (body.contains("reference")) reference = body["reference"];
+      json request = body["request"];
+      body = request;
+    }
+  }
+  if (route.empty()) {
+    throw UsageError("run: give --route NAME, or a file {\"route\": NAME, \"request\": {...}}");
+  }
+  const api::RouteInfo& info = api::FindRoute(route);
+  const json normalized = api::NormalizeRequest(info.name, body);
+  JobPool pool(CoreCount(), 0);  // a sweep's cases on every core, as the server runs them
+  api::JobControl control;
+  if (progress) control.progress = progress;
+  control.cancelled = [] { return false; };
+  control.parallel = pool.Parallel();
+  const json result = api::Compute(info.name, normalized, control);
+
+  std::filesystem::create_directories(options.out_dir);
+  std::vector<std::filesystem::path> written;
+  const std::filesystem::path result_path = options.out_dir / "result.json";
+  json envelope = {{"route", info.name}, {"request", normalized}, {"result", result}};
+  if (info.stored) envelope["run_id"] = api::RunId(info.name, normalized);
+  WriteFile(result_path, envelope.dump(1) + "\n");
+  written.push_back(result_path);
+  for (const std::string& name : api::DataNames(info.name, result)) {
+    if (!SafeName(name)) continue;
+    const auto path = options.out_dir / (name + ".csv");
+    WriteFile(path, api::BuildCsv(info.name, result, name));
+    written.push_back(path);
+  }
+  for (const std::string& name : api::PlotNames(info.name, result)) {
+    if (!SafeName(name)) continue;
+    const auto path = options.out_dir / (name + ".png");
+    const std::vector<uint8_t> png = RenderPlotPng(info.name, result, name);
+    WriteFile(path, std::string(png.begin(), png.end()));
+    written.push_back(path);
+  }
+  if (!reference.is_null()) {
+    const std::string plot = reference.value("plot", std::string());
+    const auto path = options.out_dir / ((SafeName(plot) ? plot : "plot") + "_vs_paper.png");
+    const std::vector<uint8_t> png = RenderReferencePlotPng(info.name, result, reference);
+    WriteFile(path, std::string(png.begin(), png.end()));
+    written.push_back(path);
+  }
+  return written;
+}
+
+int Main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::fputs(UsageText().c_str(), args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  for (const std::string& a : rest) {
+    if (a == "--help" || a == "-h") {
+      std::fputs(UsageText().c_str(), stdout);
+      return 0;
+    }
+  }
+  try {
+    if (command == "version" || command == "--version") {
+      std::printf("srblab %s\n", Version());
+      return 0;
+    }
+    if (command == "serve") {
+      return Serve(ParseServeOptions(rest, [](const char* n) { return std::getenv(n); }));
+    }
+    if (command == "run") {
+      const RunOptions options = ParseRunOptions(rest);
+      int last_percent = -10;
+      auto progress = [&last_percent](double p) {
+        const int percent = static_cast<int>(p * 100);
+        if (percent >= last_percent + 10) {
+          last_percent = percent;
+          std::fprintf(stderr, "srblab: %d %%\n", percent);
+        }
+      };
+      for (const auto& path :
+           options.dataset ? RunDataset(options, progress) : RunRequestFile(options, progress)) {
+        std::printf("%s\n", path.string().c_str());
+      }
+      return 0;
+    }
+    throw UsageError("unknown command '" + command + "'");
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "srblab: %s (see srblab --help)\n", e.what());
+    return 2;
+  } catch (const api::ApiError& e) {
+    std::fprintf(stderr, "srblab: %s\n", e.ToJson().dump().c_str());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "srblab: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace srblab::server

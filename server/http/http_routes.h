@@ -1,0 +1,126 @@
+// The HTTP API as one flat table (routes.cc): each route is declared once, with its method,
+// path pattern, handler, the body media types it accepts, its kind and its documentation.
+// Everything else is generated from the table (docs/API.md lists the routes):
+//   - httplib registration and the regex of each pattern (http_server.cc),
+//   - the Allow header, 405 for a known path with another method, 404 otherwise, OPTIONS,
+//   - which routes answer without the bearer token,
+//   - the OpenAPI document (openapi.cc) and the HTML index page (index_page.cc), with examples
+//     that a test executes against a live server.
+// The model is Prometheus' web/api/v1/api.go Register: reading the list is reading the API.
+#pragma once
+
+#include <httplib.h>
+
+#include <functional>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "srblab/api/service.h"
+#include "srblab/http/http_server.h"
+#include "srblab/http/metrics.h"
+#include "srblab/http/response_cache.h"
+#include "srblab/jobs/run_service.h"
+
+namespace srblab::server {
+
+enum class Method { kGet, kPost, kDelete };
+const char* MethodName(Method method);  // "GET"
+
+struct Route;
+struct ServerContext;
+// A handler answers one request; it may throw api::ApiError (mapped to the error format by the
+// server's one exception handler) or StoreError (503).
+using Handler = void (*)(ServerContext& ctx, const Route& route, const httplib::Request& req,
+                         httplib::Response& res);
+
+struct Route {
+  Method method = Method::kGet;
+  // OpenAPI path template: "/v1/runs/{id}/plots/{name}.png". Each {param} matches one path
+  // segment and reaches the handler as req.matches[1], [2], ... in order. Also the route's
+  // metrics label, so that label values stay bounded.
+  std::string pattern{};
+  std::string label{};  // operationId in OpenAPI: "getRun"
+  Handler handler = nullptr;
+  std::vector<api::MediaType> accepts{};  // request body types, preferred first; empty: no body
+  api::RouteKind kind = api::RouteKind::kInstant;
+  nlohmann::json schema{};                  // JSON Schema of a JSON body (null: none)
+  const api::RouteInfo* compute = nullptr;  // compute routes: the api/ route they run
+
+  // Documentation, for OpenAPI and the index page.
+  std::string summary{};
+  std::string tag{};
+  bool needs_token = true;                              // false: answered without the token
+  nlohmann::json parameters = nlohmann::json::array();  // OpenAPI parameter objects
+  nlohmann::json responses = nlohmann::json::object();  // status -> OpenAPI response object
+  // Example: path and query parameter values by name ("{run}", "{plot}", "{table}", "{job}",
+  // "{bearing}" and "{spectrum_runs}" stand for the ExampleValues), and the JSON body (null:
+  // none).
+  nlohmann::json example_params = nlohmann::json::object();
+  nlohmann::json example_body{};
+
+  std::regex matcher{};  // PatternRegex(pattern), set by BuildHttpRoutes
+};
+
+struct HttpRoutes {
+  std::vector<Route> routes;
+
+  // The methods allowed on a path ("GET, DELETE"), "" for a path no route matches.
+  std::string AllowedMethods(const std::string& path) const;
+  // True if `path` is served without the bearer token.
+  bool IsOpen(const std::string& path) const;
+};
+
+// Values the examples of the run routes point at: the run of the first stored instant route's
+// example, with its main plot and first table; the first job route's example run; the first
+// catalog bearing; the example runs of the first two instant routes with comparable spectra.
+// Computed once, by the first request that shows examples.
+struct ExampleValues {
+  std::string run_id;
+  std::string plot;
+  std::string table;
+  std::string job_id;
+  std::string bearing;
+  std::string spectrum_runs;   // "id1,id2": the first two instant example runs with spectra
+  std::string signal_run_id;   // the first example run that offers a WAV signal
+  std::string dataset_run_id;  // the datasets route's example run
+};
+
+// What handlers share: the server's state (the server owns it; handlers keep none).
+struct ServerContext {
+  ServerContext(const ServerOptions& options_in, RunService& service_in,
+                ResponseCache& responses_in, Metrics& metrics_in, const HttpRoutes& table_in)
+      : options(options_in),
+        service(service_in),
+        responses(responses_in),
+        metrics(metrics_in),
+        table(table_in) {}
+
+  const ServerOptions& options;
+  RunService& service;
+  ResponseCache& responses;
+  Metrics& metrics;
+  const HttpRoutes& table;
+  int port = 0;  // the bound port (set by Bind)
+
+  const ExampleValues& Examples();
+
+ private:
+  std::once_flag examples_once_;
+  ExampleValues examples_;
+};
+
+// Every route of the service, compute routes from api::ComputeRoutes().
+HttpRoutes BuildHttpRoutes();
+
+// The regex httplib matches for a pattern: literal text escaped, each {param} a segment capture.
+std::string PatternRegex(const std::string& pattern);
+
+// An example parameter value with the ExampleValues filled in.
+std::string ExampleValue(const nlohmann::json& value, const ExampleValues& examples);
+// The request path of a route's example, with path and query parameters filled in.
+std::string ExamplePath(const Route& route, const ExampleValues& examples);
+
+}  // namespace srblab::server
