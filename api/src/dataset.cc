@@ -23,6 +23,9 @@ namespace {
 // Bounds (docs/SIGNALS.md, "Labelled datasets"): one server's job makes up to 100 000 signals;
 // their archive is bounded before any work starts, from the sample count of each file.
 constexpr double kMaxSignals = 100000;
+// The signals of a random draw that names no count (the schema's default before count was refused
+// with a grid, so that a random request without one keeps its run id).
+constexpr int kDefaultRandomCount = 16;
 constexpr double kMaxArchiveBytes = 8.0 * (1ull << 30);  // 8 GiB
 constexpr std::size_t kMaxAxisValues = 64;
 // Upper bounds of one file's bytes: a libsndfile float WAV is 4 bytes a sample plus a header
@@ -132,12 +135,13 @@ json DatasetSchema() {
               {"enum", {"grid", "random"}},
               {"default", "grid"},
               {"description", "every combination of the axes' values, or count random draws"}}},
+            // No schema default: a count has no effect on a grid, and one given with it is
+            // refused (CompleteDataset); a random draw without one takes kDefaultRandomCount.
             {"count",
              {{"type", "integer"},
               {"minimum", 1},
               {"maximum", kMaxSignals},
-              {"default", 16},
-              {"description", "signals of a random draw"}}},
+              {"description", "signals of a random draw (default 16); only with draw: random"}}},
             {"seed",
              {{"type", "integer"},
               {"minimum", 0},
@@ -164,8 +168,16 @@ int DatasetCount(const json& request) {
 }
 
 json CompleteDataset(json request) {
-  request["bearing"] = CompleteBearing(request["bearing"], "bearing");
   const bool grid = request["draw"] == "grid";
+  if (grid && request.contains("count")) {
+    throw ApiError(400, "conflicting_fields",
+                   "count: a grid draws every combination of the axes' values, so count has no "
+                   "effect with draw: grid; drop count, or set draw: random",
+                   "count")
+        .With("fields", json::array({"count", "draw"}));
+  }
+  if (!grid && !request.contains("count")) request["count"] = kDefaultRandomCount;
+  request["bearing"] = CompleteBearing(request["bearing"], "bearing");
   for (const Axis& a : kAxes) {
     const json& axis = request["axes"][a.name];
     const std::string field = std::string("axes.") + a.name;
@@ -184,7 +196,6 @@ json CompleteDataset(json request) {
                        " points (at most " + std::to_string(int(kMaxSignals)) + " signals)",
                    "axes");
   }
-  if (grid) request.erase("count");
   const double bytes =
       count * (BytesPerFile(request) + kTarOverhead + kManifestBytesPerRow) + kTarOverhead;
   if (SamplesPerSignal(request) > Limits::kMaxSamples || bytes > kMaxArchiveBytes) {

@@ -26,9 +26,15 @@ ApiError::ApiError(int status, std::string code, const std::string& message, std
       code_(std::move(code)),
       field_(std::move(field)) {}
 
+ApiError& ApiError::With(const std::string& key, json value) {
+  details_[key] = std::move(value);
+  return *this;
+}
+
 json ApiError::ToJson() const {
   json error = {{"code", code_}, {"message", what()}};
   error["field"] = field_.empty() ? json(nullptr) : json(field_);
+  for (const auto& [key, value] : details_.items()) error[key] = value;
   return {{"error", error}};
 }
 
@@ -229,7 +235,8 @@ const Builder& FindOffered(const std::vector<Builder>& builders,
   throw ApiError(404, std::string("unknown_") + what,
                  std::string("this run has no ") + what + " '" + name +
                      "' (available: " + (known.empty() ? "none" : known) + ")",
-                 "name");
+                 "name")
+      .With("available", offered);
 }
 
 // Runs a builder on a stored result; whatever it cannot read there is a 409.

@@ -21,6 +21,19 @@ bool Contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
 }
 
+// 404 for a plot or table name the run does not offer, listing the ones it does (docs/API.md
+// "Errors": error.available).
+api::ApiError UnknownName(const RunRecord& run, const std::string& what, const std::string& name,
+                          const std::vector<std::string>& offered) {
+  std::string list;
+  for (const std::string& n : offered) list += (list.empty() ? "" : ", ") + n;
+  return api::ApiError(404, what == "plot" ? "unknown_plot" : "unknown_data",
+                       "run " + run.id + " (" + run.route + ") has no " + what + " '" + name +
+                           "'; it has: " + (list.empty() ? "none" : list),
+                       "name")
+      .With("available", offered);
+}
+
 nlohmann::json ApiCompute(const std::string& route, const nlohmann::json& normalized,
                           const api::JobControl& control) {
   return api::Compute(route, normalized, control);
@@ -306,11 +319,8 @@ std::vector<uint8_t> RunService::Plot(const std::string& id, const std::string& 
 }
 
 std::vector<uint8_t> RunService::RenderPlot(const RunRecord& run, const std::string& name) {
-  if (!Contains(api::PlotNames(run.route, *run.result), name)) {
-    throw api::ApiError(404, "unknown_plot",
-                        "run " + run.id + " (" + run.route + ") has no plot '" + name + "'",
-                        "name");
-  }
+  const std::vector<std::string> plots = api::PlotNames(run.route, *run.result);
+  if (!Contains(plots, name)) throw UnknownName(run, "plot", name, plots);
   std::vector<uint8_t> png;
   {
     if (!render_plot_) throw std::logic_error("RunService: no plot renderer");
@@ -336,10 +346,8 @@ RunRecord RunService::DoneRunWithResult(const std::string& id, const char* what)
 
 std::string RunService::Csv(const std::string& id, const std::string& name, std::string* route) {
   const RunRecord run = DoneRunWithResult(id, "data");
-  if (!Contains(api::DataNames(run.route, *run.result), name)) {
-    throw api::ApiError(404, "unknown_data",
-                        "run " + id + " (" + run.route + ") has no table '" + name + "'", "name");
-  }
+  const std::vector<std::string> tables = api::DataNames(run.route, *run.result);
+  if (!Contains(tables, name)) throw UnknownName(run, "table", name, tables);
   if (route) *route = run.route;
   return api::BuildCsv(run.route, *run.result, name);
 }

@@ -163,6 +163,24 @@ TEST(Datasets, CsvFilesHoldTimeAndAcceleration) {
   EXPECT_EQ(parsed.size(), 1000u);
 }
 
+// count has no effect on a grid (every combination of the axes' values is drawn): given with
+// one, it is refused naming both fields; a random draw without a count draws 16.
+TEST(Datasets, ACountWithAGridIsAConflictAndARandomDrawDefaultsToSixteen) {
+  for (const json& body : {json{{"count", 8}}, json{{"count", 8}, {"draw", "grid"}}}) {
+    try {
+      NormalizeRequest("datasets", body);
+      ADD_FAILURE() << body.dump() << " was accepted";
+    } catch (const ApiError& e) {
+      EXPECT_EQ(e.status(), 400);
+      EXPECT_EQ(e.code(), "conflicting_fields");
+      EXPECT_EQ(e.field(), "count");
+      EXPECT_EQ(e.ToJson()["error"]["fields"], json::array({"count", "draw"}));
+    }
+  }
+  EXPECT_FALSE(NormalizeRequest("datasets", json::object()).contains("count"));
+  EXPECT_EQ(NormalizeRequest("datasets", {{"draw", "random"}})["count"], 16);
+}
+
 TEST(Datasets, RefusesOverTheLimitsAndARangeInAGridNamingTheField) {
   auto refusal = [](const json& body) {
     try {

@@ -3,6 +3,7 @@
 // lists them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 
@@ -102,6 +103,8 @@ std::vector<BadRequest> Cases() {
       {"UnknownPlot", "GET", "/v1/runs/{ID}/plots/nope.png", "", "", 404, "unknown_plot", "name"},
       {"BadPlotName", "GET", "/v1/runs/{ID}/plots/a.b.png", "", "", 400, "invalid_name", "name"},
       {"UnknownData", "GET", "/v1/runs/{ID}/data/nope.csv", "", "", 404, "unknown_data", "name"},
+      {"CountWithAGrid", "POST", "/v1/datasets", R"({"count": 8})", "application/json", 400,
+       "conflicting_fields", "count"},
       {"CancelFinishedRun", "DELETE", "/v1/runs/{ID}", "", "", 409, "run_finished", "id"},
       {"UnknownBearing", "GET", "/v1/bearings/NOPE-1", "", "", 404, "unknown_bearing", "name"},
       {"ListLimitZero", "GET", "/v1/runs?limit=0", "", "", 400, "out_of_range", "limit"},
@@ -169,6 +172,49 @@ INSTANTIATE_TEST_SUITE_P(Cases, BadRequestTest, ::testing::ValuesIn(Cases()),
                          });
 
 TEST(BadRequestCases, AtLeastTwentyDistinctCases) { EXPECT_GE(Cases().size(), 20u); }
+
+// The two misses of the last issue: a name the run does not offer answers with the names it does
+// (the run's own `plots` and `data` links are the reference), and a field that has no effect in
+// the chosen mode names both fields.
+class MissTest : public testing::ServerFixture {};
+
+TEST_F(MissTest, AnUnknownPlotOrTableNameListsTheRunsAvailableNames) {
+  auto stored = PostJson("/v1/equilibrium", "{}");
+  ASSERT_TRUE(stored);
+  ASSERT_EQ(stored->status, 200) << stored->body;
+  const std::string id = Json(stored)["run_id"];
+  const json run = Json(client().Get(("/v1/runs/" + id).c_str()));
+  for (const auto& [kind, suffix] : {std::pair<std::string, std::string>{"plots", ".png"},
+                                     std::pair<std::string, std::string>{"data", ".csv"}}) {
+    json expected = json::array();
+    for (const auto& [name, url] : run[kind].items()) expected.push_back(name);
+    ASSERT_FALSE(expected.empty()) << kind;
+    auto r = client().Get(("/v1/runs/" + id + "/" + kind + "/nope" + suffix).c_str());
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 404);
+    json available = Json(r)["error"]["available"];
+    ASSERT_TRUE(available.is_array()) << r->body;
+    std::sort(available.begin(), available.end());
+    std::sort(expected.begin(), expected.end());
+    EXPECT_EQ(available, expected) << kind;
+  }
+}
+
+TEST_F(MissTest, ACountWithTheDefaultGridIsRefusedNamingBothFields) {
+  for (const char* body : {R"({"count": 8})", R"({"count": 8, "draw": "grid"})"}) {
+    auto r = PostJson("/v1/datasets", body);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 400) << body;
+    const json error = Json(r)["error"];
+    EXPECT_EQ(error["code"], "conflicting_fields");
+    EXPECT_EQ(error["field"], "count");
+    EXPECT_EQ(error["fields"], json::array({"count", "draw"}));
+    const std::string message = error["message"];
+    EXPECT_NE(message.find("count"), std::string::npos) << message;
+    EXPECT_NE(message.find("draw"), std::string::npos) << message;
+  }
+  EXPECT_EQ(Json(client().Get("/v1/runs"))["total"], 0) << "a refused request stored a run";
+}
 
 }  // namespace
 }  // namespace srblab::server

@@ -30,12 +30,17 @@ class ApiError : public std::runtime_error {
   int status() const { return status_; }
   const std::string& code() const { return code_; }
   const std::string& field() const { return field_; }
+  // More members of the error object beside code, message and field: "available" (the names a
+  // 404 could have named), "fields" (both fields of a conflict).
+  const nlohmann::json& details() const { return details_; }
+  ApiError& With(const std::string& key, nlohmann::json value);
   nlohmann::json ToJson() const;
 
  private:
   int status_;
   std::string code_;
   std::string field_;
+  nlohmann::json details_ = nlohmann::json::object();
 };
 
 // Thrown by Compute when JobControl::cancelled() turned true.
