@@ -1,23 +1,28 @@
-// The HTTP API as one flat table (routes.cc): each route is declared once, with its method,
-// path pattern, handler, the body media types it accepts, its kind and its documentation.
-// Everything else is generated from the table (docs/API.md lists the routes):
+// The HTTP API as one flat table (routes.cc): one line per route, with its method, path
+// pattern, label, handler, what it answers in (negotiated by the wrapper) and whether it needs
+// the token. Its documentation (summary, parameters, responses, example) is a side table keyed
+// by the label (route_docs.cc); compute routes take theirs from api::RouteInfo. Everything else
+// is generated from the two (docs/API.md lists the routes):
 //   - httplib registration and the regex of each pattern (http_server.cc),
 //   - the Allow header, 405 for a known path with another method, 404 otherwise, OPTIONS,
 //   - which routes answer without the bearer token,
-//   - the OpenAPI document (openapi.cc) and the HTML index page (index_page.cc), with examples
-//     that a test executes against a live server.
-// The model is Prometheus' web/api/v1/api.go Register: reading the list is reading the API.
+//   - the OpenAPI document (openapi.cc) and the HTML index page (server/web/index_page.cc),
+//     with examples that a test executes against a live server.
+// The model is Prometheus' web/api/v1/api.go Register: reading the list is reading the API, and
+// a handler returns a value (reply.h) that one wrapper writes.
 #pragma once
 
 #include <httplib.h>
 
 #include <functional>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <vector>
 
+#include "reply.h"
 #include "srblab/api/service.h"
 #include "srblab/http/http_server.h"
 #include "srblab/http/metrics.h"
@@ -31,28 +36,33 @@ const char* MethodName(Method method);  // "GET"
 
 struct Route;
 struct ServerContext;
-// A handler answers one request; it may throw api::ApiError (mapped to the error format by the
-// server's one exception handler) or StoreError (503).
-using Handler = void (*)(ServerContext& ctx, const Route& route, const httplib::Request& req,
-                         httplib::Response& res);
 
-struct Route {
-  Method method = Method::kGet;
-  // OpenAPI path template: "/v1/runs/{id}/plots/{name}.png". Each {param} matches one path
-  // segment and reaches the handler as req.matches[1], [2], ... in order. Also the route's
-  // metrics label, so that label values stay bounded.
-  std::string pattern{};
-  std::string label{};  // operationId in OpenAPI: "getRun"
-  Handler handler = nullptr;
-  std::vector<api::MediaType> accepts{};  // request body types, preferred first; empty: no body
-  api::RouteKind kind = api::RouteKind::kInstant;
-  nlohmann::json schema{};                  // JSON Schema of a JSON body (null: none)
-  const api::RouteInfo* compute = nullptr;  // compute routes: the api/ route they run
+// What a route answers in; the wrapper negotiates among them before the handler runs.
+enum class Offers {
+  kJson,          // JSON only
+  kJsonOrPng,     // a compute route: Accept: image/png asks for its main plot
+  kJsonOrPage,    // ?format=json|html, else Accept (a browser's navigation gets the page)
+  kJsonPageOrPng  // the same, and png
+};
+enum class Access { kToken, kOpen };  // kOpen: answered without the bearer token
 
-  // Documentation, for OpenAPI and the index page.
+// What a handler is given: the request (query parameters, headers, body), the pattern's
+// {param}s in order, and the representation the wrapper negotiated. A value: a test builds one
+// without a server.
+struct Call {
+  const httplib::Request& http;
+  std::vector<std::string> path{};
+  Format format = Format::kJson;
+};
+
+// A handler answers one request with a Reply; it may throw api::ApiError (mapped to the error
+// format by the server's one exception handler) or StoreError (503).
+using Handler = Reply (*)(ServerContext& ctx, const Route& route, const Call& call);
+
+// A route's documentation, for OpenAPI and the index page.
+struct RouteDoc {
   std::string summary{};
   std::string tag{};
-  bool needs_token = true;                              // false: answered without the token
   nlohmann::json parameters = nlohmann::json::array();  // OpenAPI parameter objects
   nlohmann::json responses = nlohmann::json::object();  // status -> OpenAPI response object
   // Example: path and query parameter values by name ("{run}", "{plot}", "{table}", "{job}",
@@ -60,8 +70,28 @@ struct Route {
   // none).
   nlohmann::json example_params = nlohmann::json::object();
   nlohmann::json example_body{};
+};
 
+struct Route {
+  Method method = Method::kGet;
+  // OpenAPI path template: "/v1/runs/{id}/plots/{name}.png". Each {param} matches one path
+  // segment and reaches the handler as call.path[0], [1], ... in order. Also the route's
+  // metrics label, so that label values stay bounded.
+  std::string pattern{};
+  std::string label{};  // operationId in OpenAPI: "getRun"; the key of its RouteDoc
+  Handler handler = nullptr;
+  Offers offers = Offers::kJson;
+  Access access = Access::kToken;
+  // Compute routes (from api::RouteInfo): the body types they accept, preferred first (empty:
+  // no body), their kind, the JSON Schema of a JSON body and the api/ route they run.
+  std::vector<api::MediaType> accepts{};
+  api::RouteKind kind = api::RouteKind::kInstant;
+  nlohmann::json schema{};
+  const api::RouteInfo* compute = nullptr;
+
+  RouteDoc doc{};        // from the side table (route_docs.cc), set by BuildHttpRoutes
   std::regex matcher{};  // PatternRegex(pattern), set by BuildHttpRoutes
+  bool needs_token() const { return access == Access::kToken; }
 };
 
 struct HttpRoutes {
@@ -112,8 +142,14 @@ struct ServerContext {
   ExampleValues examples_;
 };
 
-// Every route of the service, compute routes from api::ComputeRoutes().
+// Every route of the service, compute routes from api::ComputeRoutes(), each with its doc.
+// @throws std::logic_error for a route without a doc, or a doc without a route.
 HttpRoutes BuildHttpRoutes();
+
+// The documentation of every route that is not a compute route, by label (route_docs.cc).
+const std::map<std::string, RouteDoc>& RouteDocs();
+// A compute route's documentation, from its api::RouteInfo.
+RouteDoc ComputeRouteDoc(const api::RouteInfo& info);
 
 // The regex httplib matches for a pattern: literal text escaped, each {param} a segment capture.
 std::string PatternRegex(const std::string& pattern);

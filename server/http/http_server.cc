@@ -23,7 +23,7 @@
 #include "http_routes.h"
 #include "http_util.h"
 #include "page_reply.h"
-#include "response_compression.h"
+#include "route_wrapper.h"
 #include "server_timing.h"
 #include "srblab/api/service.h"
 #include "srblab/http/metrics.h"
@@ -307,9 +307,7 @@ class HttpServer::Impl {
       httplib::Server::Handler handler = [this, &route](const httplib::Request& req,
                                                         httplib::Response& res) {
         tls_request.route = route.pattern.c_str();
-        const std::string accept_encoding = TakeAcceptEncoding(req);
-        route.handler(context_, route, req, res);
-        CompressResponse(accept_encoding, res);
+        ServeRoute(context_, route, req, res);
       };
       const std::string regex = PatternRegex(route.pattern);
       switch (route.method) {

@@ -187,15 +187,6 @@ void SendApiError(httplib::Response& res, const api::ApiError& e) {
   if (status == 503) res.set_header("Retry-After", std::to_string(kRetryAfterS));
 }
 
-void SendPng(httplib::Response& res, const std::vector<uint8_t>& png, const std::string& route,
-             const std::string& id, const std::string& name) {
-  res.status = 200;
-  res.set_content(std::string(png.begin(), png.end()), "image/png");
-  res.set_header("Content-Disposition",
-                 "inline; filename=\"" + FileName(route, id, name, "png") + "\"");
-  res.set_header("Cache-Control", "public, max-age=3600");
-}
-
 bool AcceptsPng(const httplib::Request& req) {
   const std::string accept = req.get_header_value("Accept");
   std::size_t pos = 0;

@@ -29,10 +29,6 @@ void SendError(httplib::Response& res, int status, const std::string& code,
                const std::string& message, const std::string& field = "");
 // An ApiError as its status (500 if it is not an HTTP error status), with Retry-After on 503.
 void SendApiError(httplib::Response& res, const api::ApiError& e);
-// A plot inline, named srblab-<route>-<id8>-<name>.png.
-void SendPng(httplib::Response& res, const std::vector<uint8_t>& png, const std::string& route,
-             const std::string& id, const std::string& name);
-
 // True if the Accept header lists image/png (a browser's "image/apng" or "*/*" does not count).
 bool AcceptsPng(const httplib::Request& req);
 // The body of a compute request as its JSON request, by Content-Type among `accepts`: JSON as

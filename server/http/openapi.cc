@@ -41,7 +41,7 @@ void ConvertExclusiveBound(json& schema, const char* exclusive, const char* boun
 // unknown id or name in the path, another method, a bug.
 json WithCommonErrors(const Route& route, json responses) {
   responses["400"] = ErrorReply("Bad request: the error names the code and the field");
-  if (route.needs_token) {
+  if (route.needs_token()) {
     responses["401"] = ErrorReply("Missing or wrong bearer token (when the server has one)");
   }
   if (route.pattern.find('{') != std::string::npos) {
@@ -58,8 +58,8 @@ json RequestBody(const Route& route) {
     switch (type) {
       case api::MediaType::kJson:
         content[MediaTypeName(type)] = {{"schema", ToJsonSchema2020(route.schema)}};
-        if (!route.example_body.is_null()) {
-          content[MediaTypeName(type)]["example"] = route.example_body;
+        if (!route.doc.example_body.is_null()) {
+          content[MediaTypeName(type)]["example"] = route.doc.example_body;
         }
         break;
       case api::MediaType::kCsv:
@@ -89,20 +89,21 @@ json RequestBody(const Route& route) {
 }
 
 json Operation(const Route& route, const ExampleValues& examples) {
-  json op = {{"operationId", route.label}, {"summary", route.summary}, {"tags", {route.tag}}};
-  json parameters = route.parameters;
+  json op = {
+      {"operationId", route.label}, {"summary", route.doc.summary}, {"tags", {route.doc.tag}}};
+  json parameters = route.doc.parameters;
   for (json& p : parameters) {
     const std::string name = p["name"];
-    if (route.example_params.contains(name)) {
-      const std::string text = ExampleValue(route.example_params[name], examples);
+    if (route.doc.example_params.contains(name)) {
+      const std::string text = ExampleValue(route.doc.example_params[name], examples);
       const json& schema = p["schema"];
       p["example"] = schema.value("type", "") == "integer" ? json(std::stoll(text)) : json(text);
     }
   }
   if (!parameters.empty()) op["parameters"] = parameters;
   if (!route.accepts.empty()) op["requestBody"] = RequestBody(route);
-  op["responses"] = WithCommonErrors(route, route.responses);
-  if (!route.needs_token) op["security"] = json::array();
+  op["responses"] = WithCommonErrors(route, route.doc.responses);
+  if (!route.needs_token()) op["security"] = json::array();
   return op;
 }
 

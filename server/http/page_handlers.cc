@@ -5,8 +5,8 @@
 #include <memory>
 #include <optional>
 
+#include "handlers.h"
 #include "http_util.h"
-#include "page_reply.h"
 #include "srblab/api/compare.h"
 #include "srblab/http/plot_png.h"
 #include "srblab/web/assets.h"
@@ -110,7 +110,7 @@ LoadedRuns LoadDoneRuns(ServerContext& ctx, const std::vector<std::string>& ids)
   return loaded;
 }
 
-void SendComparePage(ServerContext& ctx, const httplib::Request& req, httplib::Response& res) {
+Reply ComparePage(ServerContext& ctx, const httplib::Request& req) {
   const std::string runs_text = req.get_param_value("runs");
   const std::string spectrum = req.get_param_value("spectrum");
   json comparison, error;
@@ -132,9 +132,9 @@ void SendComparePage(ServerContext& ctx, const httplib::Request& req, httplib::R
   for (const auto& [key, value] : req.params) {
     if (key == "runs") shown_runs += (shown_runs.empty() ? "" : ",") + value;
   }
-  SendPage(res, status,
-           ComparePageHtml(comparison, error, shown_runs.empty() ? runs_text : shown_runs, spectrum,
-                           query, PageContextOf(ctx, req)));
+  return Reply::Page(ComparePageHtml(comparison, error, shown_runs.empty() ? runs_text : shown_runs,
+                                     spectrum, query, PageContextOf(ctx, req)),
+                     status);
 }
 
 // A URL as one shell word: quoted only if it holds more than letters, digits and ":/._-".
@@ -151,10 +151,10 @@ std::string ShellWord(const std::string& url) {
 // How curl should keep a successful answer: PNG to a file named after the plot, CSV under the
 // name the server gives (Content-Disposition), anything else on stdout.
 std::string OutputArgs(const Route& route, const ExampleValues& examples) {
-  const std::string file = route.example_params.contains("name")
-                               ? ExampleValue(route.example_params["name"], examples)
+  const std::string file = route.doc.example_params.contains("name")
+                               ? ExampleValue(route.doc.example_params["name"], examples)
                                : route.label;
-  for (const auto& [status, response] : route.responses.items()) {
+  for (const auto& [status, response] : route.doc.responses.items()) {
     if (status.empty() || status[0] != '2' || !response.contains("content")) continue;
     const json& content = response["content"];
     if (content.size() == 1 && content.contains("image/png")) return " -o " + file + ".png";
@@ -168,21 +168,21 @@ std::string CurlLines(const Route& route, const ExampleValues& examples,
                       const std::string& base_url, bool auth) {
   const std::string curl =
       std::string("curl -s") +
-      (auth && route.needs_token ? " -H \"Authorization: Bearer $SRBLAB_TOKEN\"" : "");
+      (auth && route.needs_token() ? " -H \"Authorization: Bearer $SRBLAB_TOKEN\"" : "");
   const std::string url = ShellWord(base_url + ExamplePath(route, examples));
-  const bool has_body = !route.example_body.is_null();
+  const bool has_body = !route.doc.example_body.is_null();
   std::string method;
   if (route.method == Method::kDelete) method = " -X DELETE";
   // An empty body, with its Content-Length: a POST without one is refused (411 in spirit, 400).
   if (route.method == Method::kPost && !has_body) method = " -X POST -d ''";
   if (!has_body) return curl + method + OutputArgs(route, examples) + " " + url + "\n";
   const std::string body =
-      " -H 'Content-Type: application/json' -d " + ShellQuote(route.example_body.dump());
+      " -H 'Content-Type: application/json' -d " + ShellQuote(route.doc.example_body.dump());
   std::string lines = curl + " " + url + body + "\n";
   if (route.compute && !route.compute->main_plot.empty()) {
     lines += curl + " -o " + route.label + ".png " + url +
              " -H 'Content-Type: application/json' -H 'Accept: image/png' -d " +
-             ShellQuote(route.example_body.dump()) + "\n";
+             ShellQuote(route.doc.example_body.dump()) + "\n";
   }
   return lines;
 }
@@ -193,50 +193,50 @@ PageContext PageContextOf(const ServerContext& ctx, const httplib::Request& req)
   return {.auth = !ctx.options.token.empty(), .base_url = BaseUrl(req, ctx.options.host, ctx.port)};
 }
 
-void CompareRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
-                 httplib::Response& res) {
-  const Format format = RequestedFormat(req, true);
-  if (format == Format::kHtml) return SendComparePage(ctx, req, res);
-  res.set_header("Vary", "Accept");
+Reply CompareRuns(ServerContext& ctx, const Route&, const Call& call) {
+  const httplib::Request& req = call.http;
+  if (call.format == Format::kHtml) return ComparePage(ctx, req);
   const std::vector<std::string> ids = RunIds(req);
   if (ids.empty()) {
     throw api::ApiError(400, "missing_field", "runs: name the runs to compare, ?runs=id1,id2",
                         "runs");
   }
   const api::CompareOptions options = OptionsOf(req);
-  if (format == Format::kJson) {
+  if (call.format == Format::kJson) {
     const LoadedRuns loaded = LoadDoneRuns(ctx, ids);
-    return SendJson(res, 200, api::CompareSpectra(loaded.runs, options));
+    return Reply::Json(api::CompareSpectra(loaded.runs, options));
   }
   // Done runs never change: the picture of the same comparison is drawn once, and drawn again
   // from their results only when it is not in the cache.
   CheckDoneRuns(ctx, ids);
   const std::string key = "compare-png:" + CanonicalQuery(ids, options);
-  std::shared_ptr<const std::string> png = ctx.responses.Get(key);
-  if (!png) {
+  Reply reply;
+  if (std::shared_ptr<const std::string> png = ctx.responses.Get(key)) {
+    reply = Reply::Bytes(std::move(png), "image/png");
+  } else {
     const LoadedRuns loaded = LoadDoneRuns(ctx, ids);
     const std::vector<uint8_t> bytes = RenderComparePng(loaded.runs, options);
-    png = std::make_shared<const std::string>(bytes.begin(), bytes.end());
-    ctx.responses.Put(key, png);
+    reply = Reply::Png(bytes).CacheAs(key);
   }
-  res.set_content(*png, "image/png");
-  res.set_header("Content-Disposition", "inline; filename=\"srblab-compare.png\"");
+  return std::move(reply.Header("Content-Disposition", "inline; filename=\"srblab-compare.png\""));
 }
 
-void GetAsset(ServerContext&, const Route&, const httplib::Request& req, httplib::Response& res) {
-  const Asset* asset = FindAsset(req.matches[1].str());
+Reply GetAsset(ServerContext&, const Route&, const Call& call) {
+  const httplib::Request& req = call.http;
+  const Asset* asset = FindAsset(call.path.at(0));
   if (!asset) throw api::ApiError(404, "not_found", "no such asset", "name");
-  res.set_content(std::string(asset->data), std::string(asset->content_type));
-  res.set_header("X-Content-Type-Options", "nosniff");
   std::string etag = "\"";
   etag += asset->sha256;
   etag += '"';
-  res.set_header("ETag", etag);
   // A versioned URL (the one pages link) names these bytes for good.
   const bool versioned = req.has_param("v") &&
                          std::string(asset->sha256).starts_with(req.get_param_value("v")) &&
                          !req.get_param_value("v").empty();
-  res.set_header("Cache-Control", versioned ? "public, max-age=31536000, immutable" : "no-cache");
+  return std::move(
+      Reply::Bytes(std::string(asset->data), std::string(asset->content_type))
+          .Header("X-Content-Type-Options", "nosniff")
+          .Header("ETag", etag)
+          .Header("Cache-Control", versioned ? "public, max-age=31536000, immutable" : "no-cache"));
 }
 
 std::unique_ptr<FormPrefill> PrefillFromRun(ServerContext& ctx, const httplib::Request& req) {
@@ -254,8 +254,8 @@ std::vector<RouteEntry> IndexEntries(const HttpRoutes& table, const ExampleValue
     entries.push_back({.method = MethodName(route.method),
                        .pattern = route.pattern,
                        .label = route.label,
-                       .summary = route.summary,
-                       .tag = route.tag,
+                       .summary = route.doc.summary,
+                       .tag = route.doc.tag,
                        .kind = route.kind,
                        .accepts = route.accepts,
                        .schema = route.schema,

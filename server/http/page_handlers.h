@@ -14,12 +14,7 @@
 
 namespace srblab::server {
 
-// GET /v1/compare?runs=a,b&spectrum=force&bearing=1&normalize=true
-void CompareRuns(ServerContext& ctx, const Route& route, const httplib::Request& req,
-                 httplib::Response& res);
-// GET /assets/{name}
-void GetAsset(ServerContext& ctx, const Route& route, const httplib::Request& req,
-              httplib::Response& res);
+// CompareRuns and GetAsset are declared in handlers.h.
 
 PageContext PageContextOf(const ServerContext& ctx, const httplib::Request& req);
 

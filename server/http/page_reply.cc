@@ -85,11 +85,6 @@ void SendPage(httplib::Response& res, int status, const std::string& html) {
   res.set_header("Vary", "Accept");
 }
 
-void SendErrorPage(httplib::Response& res, const std::string& code, int status,
-                   const std::string& message, bool auth) {
-  SendPage(res, status, ErrorPageHtml(code, status, message, auth));
-}
-
 void SendTokenPage(httplib::Response& res, bool token_was_wrong) {
   SendPage(res, 401, TokenPageHtml(token_was_wrong));
   res.set_header("WWW-Authenticate", "Bearer realm=\"srblab\"");

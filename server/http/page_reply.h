@@ -6,9 +6,11 @@
 
 #include <string>
 
+#include "reply.h"
+
 namespace srblab::server {
 
-enum class Format { kJson, kHtml, kPng };
+// Format: reply.h
 
 // The representation a request asks for: ?format=json|html|png wins; else Accept: image/png
 // named explicitly, then text/html preferred at least as much as application/json (what a
@@ -21,10 +23,6 @@ bool WantsPage(const httplib::Request& req);
 
 // Sends a page with the security headers (CSP, nosniff, no referrer) and Vary: Accept.
 void SendPage(httplib::Response& res, int status, const std::string& html);
-
-// An error as a page (web's ErrorPageHtml) with the error's status.
-void SendErrorPage(httplib::Response& res, const std::string& code, int status,
-                   const std::string& message, bool auth);
 
 // The 401 token page (web's TokenPageHtml) with WWW-Authenticate. JSON clients get the JSON 401.
 void SendTokenPage(httplib::Response& res, bool token_was_wrong);

@@ -1,22 +1,21 @@
-// Compute and run handlers (run_routes.h). Responses of finished runs are kept in the
+// Compute and run handlers (handlers.h). Responses of finished runs are kept in the
 // ResponseCache: a stored run never changes once done (its id is the hash of its request), so
 // the bytes sent for it can be sent again. What can change, whether the run still exists and
 // whether it is pinned, is read from the store (one row by primary key) before a cached body is
 // used, so that an evicted run answers 410 on every replica.
-#include "run_routes.h"
-
 #include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
 
+#include "handlers.h"
 #include "http_util.h"
 #include "page_handlers.h"
-#include "page_reply.h"
 #include "srblab/api/compare.h"
 #include "srblab/http/plot_png.h"
 #include "srblab/jobs/stage_timing.h"
 #include "srblab/store/run_store.h"
+#include "srblab/web/page.h"
 
 namespace srblab::server {
 
@@ -39,6 +38,15 @@ json Links(const RunRecord& run, bool plots) {
                  plots ? "plots" : "data", e.what());
   }
   return links;
+}
+
+// A plot inline, named srblab-<route>-<id8>-<name>.png.
+Reply PngReply(const std::vector<uint8_t>& png, const std::string& route, const std::string& id,
+               const std::string& name) {
+  return std::move(Reply::Png(png)
+                       .Header("Content-Disposition",
+                               "inline; filename=\"" + FileName(route, id, name, "png") + "\"")
+                       .Header("Cache-Control", "public, max-age=3600"));
 }
 
 json Trimmed(const RunRecord& run) {
@@ -81,36 +89,25 @@ json RunJson(const RunRecord& run, bool full) {
   return j;
 }
 
-std::shared_ptr<const std::string> Dump(const json& body) {
-  StageTimer timer(Stage::kEncode);
-  return std::make_shared<const std::string>(
-      body.dump(-1, ' ', false, json::error_handler_t::replace));
-}
-
-void SendBody(httplib::Response& res, int status, const std::string& body) {
-  res.status = status;
-  res.set_content(body, kJsonType);
-}
-
 // A route whose results are not stored (cheap closed forms): computed and answered.
-void ComputeUnstored(const api::RouteInfo& info, const json& normalized, bool want_png,
-                     httplib::Response& res) {
+Reply ComputeUnstored(const api::RouteInfo& info, const json& normalized, bool want_png) {
   const json result = ComputeTimed(info.name, normalized);
   if (want_png) {
     StageTimer timer(Stage::kRender);
-    SendPng(res, RenderPlotPng(info.name, result, info.main_plot), info.name, "00000000",
-            info.main_plot);
-    return;
+    return PngReply(RenderPlotPng(info.name, result, info.main_plot), info.name, "00000000",
+                    info.main_plot);
   }
   StageTimer timer(Stage::kEncode);
-  SendJson(res, 200, api::TrimResult(info.name, result, normalized));
+  return Reply::Json(api::TrimResult(info.name, result, normalized));
 }
 
 // An instant stored route: the stored run if it is done, else computed here and stored.
-void ComputeInstant(ServerContext& ctx, const api::RouteInfo& info, const json& normalized,
-                    const std::string& id, bool want_png, httplib::Response& res) {
-  res.set_header("X-Srblab-Run-Id", id);
-  res.set_header("Content-Location", RunUrl(id));
+Reply ComputeInstant(ServerContext& ctx, const api::RouteInfo& info, const json& normalized,
+                     const std::string& id, bool want_png) {
+  const auto located = [&id](Reply r) {
+    r.Header("X-Srblab-Run-Id", id).Header("Content-Location", RunUrl(id));
+    return r;
+  };
   const std::optional<RunState> state = ctx.service.State(id);
   const bool done = state && state->status == RunStatus::kDone;
   if (want_png) {
@@ -119,12 +116,11 @@ void ComputeInstant(ServerContext& ctx, const api::RouteInfo& info, const json& 
     const std::vector<uint8_t> png =
         done ? ctx.service.Plot(id, info.main_plot)
              : ctx.service.RenderPlot(ctx.service.RunInstant(info, normalized, id), info.main_plot);
-    SendPng(res, png, info.name, id, info.main_plot);
-    return;
+    return located(PngReply(png, info.name, id, info.main_plot));
   }
   const std::string cache_key = "instant:" + id;
   if (done) {
-    if (auto body = ctx.responses.Get(cache_key)) return SendBody(res, 200, *body);
+    if (auto body = ctx.responses.Get(cache_key)) return located(Reply::EncodedJson(body));
   }
   const RunRecord run = ctx.service.RunInstant(info, normalized, id, /*pack_arrays=*/true);
   StageTimer timer(Stage::kEncode);
@@ -134,56 +130,52 @@ void ComputeInstant(ServerContext& ctx, const api::RouteInfo& info, const json& 
   out["run_id"] = id;
   out["plots"] = Links(run, true);
   out["data"] = Links(run, false);
-  auto body = Dump(out);
-  SendBody(res, 200, *body);
-  ctx.responses.Put(cache_key, std::move(body));
+  return located(Reply::Json(std::move(out))).CacheAs(cache_key);
 }
 
 // A job route: queued (202 with a Location), or the finished run if the same request is done.
-void SubmitJob(ServerContext& ctx, const api::RouteInfo& info, const json& normalized,
-               const std::string& id, bool want_png, httplib::Response& res) {
+Reply SubmitJob(ServerContext& ctx, const api::RouteInfo& info, const json& normalized,
+                const std::string& id, bool want_png) {
   const RunService::Submission sub = ctx.service.SubmitJob(info, normalized, id);
-  res.set_header("X-Srblab-Run-Id", id);
   if (sub.run.status == RunStatus::kDone) {
-    res.set_header("Content-Location", RunUrl(id));
+    Reply r;
     if (want_png) {
-      SendPng(res, ctx.service.Plot(id, info.main_plot), info.name, id, info.main_plot);
-      return;
+      r = PngReply(ctx.service.Plot(id, info.main_plot), info.name, id, info.main_plot);
+    } else {
+      auto run = sub.run.result ? std::optional<RunRecord>(sub.run) : ctx.service.Get(id);
+      if (!run) throw ctx.service.MissingRun(id);
+      r = Reply::Json(RunJson(*run, false));
     }
-    auto run = sub.run.result ? std::optional<RunRecord>(sub.run) : ctx.service.Get(id);
-    if (!run) throw ctx.service.MissingRun(id);
-    SendJson(res, 200, RunJson(*run, false));
-    return;
+    return std::move(r.Header("X-Srblab-Run-Id", id).Header("Content-Location", RunUrl(id)));
   }
-  res.set_header("Location", RunUrl(id));
-  SendJson(res, 202, RunJson(sub.run, false));
+  return std::move(Reply::Json(RunJson(sub.run, false), 202)
+                       .Header("X-Srblab-Run-Id", id)
+                       .Header("Location", RunUrl(id)));
 }
 
 // POST /v1/runs/{id}/pin and DELETE /v1/runs/{id}/pin answer the run as GET shows it.
-void SetPinned(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
-               bool pinned) {
-  const std::string id = ValidRunId(req.matches[1].str());
+Reply SetPinned(ServerContext& ctx, const Call& call, bool pinned) {
+  const std::string id = ValidRunId(call.path.at(0));
   ctx.service.Pin(id, pinned);
   auto run = ctx.service.Get(id);
   if (!run) throw ctx.service.MissingRun(id);
-  SendJson(res, 200, RunJson(*run, false));
+  return Reply::Json(RunJson(*run, false));
 }
 
 // A run's page. A done run's page is kept like its JSON: it depends only on the run, whether it
 // is pinned, the address the client used (its curl line) and whether the server has a token.
-void SendRunPage(ServerContext& ctx, const httplib::Request& req, httplib::Response& res,
-                 const std::string& id, const RunState& state) {
-  const PageContext page = PageContextOf(ctx, req);
+Reply RunPage(ServerContext& ctx, const Call& call, const std::string& id, const RunState& state) {
+  const PageContext page = PageContextOf(ctx, call.http);
   const std::string key =
       "page:" + id + (state.pinned ? ":pinned:" : ":") + page.base_url + (page.auth ? ":auth" : "");
   if (state.status == RunStatus::kDone) {
-    if (auto body = ctx.responses.Get(key)) return SendPage(res, 200, *body);
+    if (auto body = ctx.responses.Get(key)) return Reply::Page(body);
   }
   auto run = ctx.service.Get(id);
   if (!run) throw ctx.service.MissingRun(id);
-  auto body = std::make_shared<const std::string>(RunPageHtml(RunJson(*run, false), page));
-  SendPage(res, 200, *body);
-  if (run->status == RunStatus::kDone) ctx.responses.Put(key, std::move(body));
+  Reply reply = Reply::Page(RunPageHtml(RunJson(*run, false), page));
+  if (run->status == RunStatus::kDone) reply.CacheAs(key);
+  return reply;
 }
 
 // A done run of the store for a request that reads another run (diagnose's source).
@@ -201,41 +193,37 @@ api::StoredRun DoneRun(RunService& service, const std::string& id) {
 
 }  // namespace
 
-void Compute(ServerContext& ctx, const Route& route, const httplib::Request& req,
-             httplib::Response& res) {
+Reply Compute(ServerContext& ctx, const Route& route, const Call& call) {
   const api::RouteInfo& info = *route.compute;
   std::optional<StageTimer> stage(Stage::kParse);
-  const json body = ParseRequestBody(route.accepts, req);
+  const json body = ParseRequestBody(route.accepts, call.http);
   stage.emplace(Stage::kValidate);
   const json normalized = api::NormalizeRequest(
       info.name, body, [&ctx](const std::string& id) { return DoneRun(ctx.service, id); });
-  const bool want_png = AcceptsPng(req);
+  const bool want_png = call.format == Format::kPng;
   if (want_png && info.main_plot.empty()) {
     throw api::ApiError(406, "not_acceptable",
                         "route " + info.name + " has no plot; ask for application/json", "");
   }
   if (!info.stored) {
     stage.reset();
-    return ComputeUnstored(info, normalized, want_png, res);
+    return ComputeUnstored(info, normalized, want_png);
   }
   const std::string id = api::RunId(info.name, normalized);
   stage.reset();
   if (info.kind == api::RouteKind::kInstant) {
-    return ComputeInstant(ctx, info, normalized, id, want_png, res);
+    return ComputeInstant(ctx, info, normalized, id, want_png);
   }
-  SubmitJob(ctx, info, normalized, id, want_png, res);
+  return SubmitJob(ctx, info, normalized, id, want_png);
 }
 
-void ListRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
-              httplib::Response& res) {
+Reply ListRuns(ServerContext& ctx, const Route&, const Call& call) {
   constexpr int kMaxOffset = 1000000000;
-  const int limit = IntParam(req, "limit", kDefaultListLimit, 1, kMaxListLimit);
-  const int offset = IntParam(req, "offset", 0, 0, kMaxOffset);
-  const bool page = RequestedFormat(req, false) == Format::kHtml;
-  res.set_header("Vary", "Accept");
+  const int limit = IntParam(call.http, "limit", kDefaultListLimit, 1, kMaxListLimit);
+  const int offset = IntParam(call.http, "offset", 0, 0, kMaxOffset);
   const std::vector<RunRecord> stored = ctx.service.store().List(limit, offset);
   const int64_t total = ctx.service.store().Count();
-  if (page) {
+  if (call.format == Format::kHtml) {
     std::vector<RunRow> rows;
     for (const RunRecord& run : stored) {
       rows.push_back({.id = run.id,
@@ -245,7 +233,7 @@ void ListRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
                       .created_at = FormatTimeMs(run.created_ms),
                       .request = run.request});
     }
-    return SendPage(res, 200, RunListHtml(rows, total, limit, offset, PageContextOf(ctx, req)));
+    return Reply::Page(RunListHtml(rows, total, limit, offset, PageContextOf(ctx, call.http)));
   }
   json runs = json::array();
   for (const RunRecord& run : stored) runs.push_back(RunSummaryJson(run));
@@ -253,46 +241,44 @@ void ListRuns(ServerContext& ctx, const Route&, const httplib::Request& req,
   if (offset + limit < total) {
     next = "/v1/runs?limit=" + std::to_string(limit) + "&offset=" + std::to_string(offset + limit);
   }
-  SendJson(
-      res, 200,
+  return Reply::Json(
       {{"runs", runs}, {"total", total}, {"limit", limit}, {"offset", offset}, {"next", next}});
 }
 
-void GetRun(ServerContext& ctx, const Route&, const httplib::Request& req, httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
-  const bool full = BoolParam(req, "full");
-  const bool page = RequestedFormat(req, false) == Format::kHtml;
-  res.set_header("Vary", "Accept");
+Reply GetRun(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
+  const bool full = BoolParam(call.http, "full");
+  const bool page = call.format == Format::kHtml;
   const std::optional<RunState> state = ctx.service.State(id);
   if (!state && page) {
     const api::ApiError missing = ctx.service.MissingRun(id);
-    return SendErrorPage(res, missing.code(), missing.status(), missing.what(),
-                         !ctx.options.token.empty());
+    return Reply::Page(
+        ErrorPageHtml(missing.code(), missing.status(), missing.what(), !ctx.options.token.empty()),
+        missing.status());
   }
   if (!state) throw ctx.service.MissingRun(id);
-  if (page) return SendRunPage(ctx, req, res, id, *state);
+  if (page) return RunPage(ctx, call, id, *state);
   const auto cache_key = [&](bool pinned) {
     return std::string(full ? "run-full:" : "run:") + id + (pinned ? ":pinned" : "");
   };
   if (state->status == RunStatus::kDone) {
-    if (auto body = ctx.responses.Get(cache_key(state->pinned))) return SendBody(res, 200, *body);
+    if (auto body = ctx.responses.Get(cache_key(state->pinned))) return Reply::EncodedJson(body);
   }
   auto run = ctx.service.Get(id);
   if (!run) throw ctx.service.MissingRun(id);
-  auto body = Dump(RunJson(*run, full));
-  SendBody(res, 200, *body);
+  Reply reply = Reply::Json(RunJson(*run, full));
   // Only a done run is final (a failed or cancelled job may be submitted again).
-  if (run->status == RunStatus::kDone) ctx.responses.Put(cache_key(run->pinned), std::move(body));
+  if (run->status == RunStatus::kDone) reply.CacheAs(cache_key(run->pinned));
+  return reply;
 }
 
-void CancelRun(ServerContext& ctx, const Route&, const httplib::Request& req,
-               httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
+Reply CancelRun(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
   const RunService::CancelOutcome outcome = ctx.service.Cancel(id);
   auto run = ctx.service.Get(id, false);
   if (outcome == RunService::CancelOutcome::kNotFound || !run) throw ctx.service.MissingRun(id);
   if (outcome == RunService::CancelOutcome::kFinished || IsFinished(run->status)) {
-    if (run->status == RunStatus::kCancelled) return SendJson(res, 200, RunJson(*run, false));
+    if (run->status == RunStatus::kCancelled) return Reply::Json(RunJson(*run, false));
     throw api::ApiError(409, "run_finished",
                         std::string("run is ") + RunStatusName(run->status) +
                             "; only queued or running jobs can be cancelled",
@@ -300,68 +286,65 @@ void CancelRun(ServerContext& ctx, const Route&, const httplib::Request& req,
   }
   json body = RunJson(*run, false);
   body["cancel_requested"] = true;
-  SendJson(res, 202, body);
+  return Reply::Json(std::move(body), 202);
 }
 
-void PinRun(ServerContext& ctx, const Route&, const httplib::Request& req, httplib::Response& res) {
-  SetPinned(ctx, req, res, true);
+Reply PinRun(ServerContext& ctx, const Route&, const Call& call) {
+  return SetPinned(ctx, call, true);
 }
 
-void UnpinRun(ServerContext& ctx, const Route&, const httplib::Request& req,
-              httplib::Response& res) {
-  SetPinned(ctx, req, res, false);
+Reply UnpinRun(ServerContext& ctx, const Route&, const Call& call) {
+  return SetPinned(ctx, call, false);
 }
 
-void GetPlot(ServerContext& ctx, const Route&, const httplib::Request& req,
-             httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
-  const std::string name = ValidName(req.matches[2].str(), "plot");
+Reply GetPlot(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
+  const std::string name = ValidName(call.path.at(1), "plot");
   std::string route;
   const std::vector<uint8_t> png = ctx.service.Plot(id, name, &route);
-  SendPng(res, png, route, id, name);
+  return PngReply(png, route, id, name);
 }
 
-void GetTable(ServerContext& ctx, const Route&, const httplib::Request& req,
-              httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
-  const std::string name = ValidName(req.matches[2].str(), "table");
+Reply GetTable(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
+  const std::string name = ValidName(call.path.at(1), "table");
   std::string route;
   std::string csv = ctx.service.Csv(id, name, &route);
-  res.set_content(std::move(csv), "text/csv; charset=utf-8");
-  res.set_header("Content-Disposition",
-                 "attachment; filename=\"" + FileName(route, id, name, "csv") + "\"");
+  return std::move(Reply::Bytes(std::move(csv), "text/csv; charset=utf-8")
+                       .Header("Content-Disposition", "attachment; filename=\"" +
+                                                          FileName(route, id, name, "csv") + "\""));
 }
 
-void GetArchive(ServerContext& ctx, const Route&, const httplib::Request& req,
-                httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
+Reply GetArchive(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
   ArchiveSource source = ctx.service.Archive(id);
-  res.set_header("Content-Disposition",
-                 "attachment; filename=\"" + source.route + "-" + id.substr(0, 12) + ".tar\"");
+  Reply reply;
+  reply.media_type = "application/x-tar";
+  reply.Header("Content-Disposition",
+               "attachment; filename=\"" + source.route + "-" + id.substr(0, 12) + ".tar\"");
   // One part in memory at a time: a dataset's archive may be gigabytes.
   auto next = std::make_shared<int>(0);
-  res.set_chunked_content_provider(
-      "application/x-tar", [source, next](std::size_t, httplib::DataSink& sink) {
-        if (*next >= source.parts) {
-          sink.done();
-          return true;
-        }
-        try {
-          const std::string bytes = source.part((*next)++);
-          return sink.write(bytes.data(), bytes.size());
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "srblab: archive part %d: %s\n", *next - 1, e.what());
-          return false;  // the client sees a truncated transfer, not a wrong archive
-        }
-      });
+  reply.stream = [source, next](std::size_t, httplib::DataSink& sink) {
+    if (*next >= source.parts) {
+      sink.done();
+      return true;
+    }
+    try {
+      const std::string bytes = source.part((*next)++);
+      return sink.write(bytes.data(), bytes.size());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "srblab: archive part %d: %s\n", *next - 1, e.what());
+      return false;  // the client sees a truncated transfer, not a wrong archive
+    }
+  };
+  return reply;
 }
 
-void GetAudio(ServerContext& ctx, const Route&, const httplib::Request& req,
-              httplib::Response& res) {
-  const std::string id = ValidRunId(req.matches[1].str());
-  const std::string name = ValidName(req.matches[2].str(), "audio");
+Reply GetAudio(ServerContext& ctx, const Route&, const Call& call) {
+  const std::string id = ValidRunId(call.path.at(0));
+  const std::string name = ValidName(call.path.at(1), "audio");
   const std::string encoding =
-      req.has_param("encoding") ? req.get_param_value("encoding") : "float";
+      call.http.has_param("encoding") ? call.http.get_param_value("encoding") : "float";
   if (encoding != "float" && encoding != "pcm_24") {
     throw api::ApiError(400, "not_allowed",
                         "encoding: '" + encoding.substr(0, 32) + "' is not float or pcm_24",
@@ -370,9 +353,9 @@ void GetAudio(ServerContext& ctx, const Route&, const httplib::Request& req,
   std::string route;
   std::string wav = ctx.service.Wav(
       id, name, encoding == "float" ? api::WavEncoding::kFloat : api::WavEncoding::kPcm24, &route);
-  res.set_content(std::move(wav), "audio/wav");
-  res.set_header("Content-Disposition",
-                 "attachment; filename=\"" + FileName(route, id, name, "wav") + "\"");
+  return std::move(Reply::Bytes(std::move(wav), "audio/wav")
+                       .Header("Content-Disposition", "attachment; filename=\"" +
+                                                          FileName(route, id, name, "wav") + "\""));
 }
 
 ExampleValues ComputeExampleValues() {

@@ -1,6 +1,6 @@
-// LeakSanitizer suppressions for srblab_server_tests (used only in -DSRBLAB_SANITIZE=ON builds).
+// LeakSanitizer suppressions for this suite (used only in -DSRBLAB_SANITIZE=ON builds).
 //
-// The server tests render plots, and Mesa keeps per-context allocations of each OSMesa context
+// These tests render plots, and Mesa keeps per-context allocations of each OSMesa context
 // (one per HTTP or job thread) until exit; that is Mesa's, not ours (the same suppression as
 // tests/render/lsan_suppressions_test.cc). LSan asks for this hook at exit, so no LSAN_OPTIONS
 // or suppression file is needed; without the sanitizer the function is simply unused.
