@@ -11,7 +11,7 @@ set -euo pipefail
 BUILD_PACKAGES=(
   build-essential cmake pkg-config git ca-certificates
   libeigen3-dev libfftw3-dev libboost-dev
-  libcpp-httplib-dev nlohmann-json3-dev libbrotli-dev zlib1g-dev
+  libcpp-httplib-dev nlohmann-json3-dev libbrotli-dev zlib1g-dev libcli11-dev libkainjow-mustache-dev
   libosmesa6-dev libfreetype-dev libpng-dev libsqlite3-dev libpq-dev libssl-dev libsndfile1-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev clang-format-14

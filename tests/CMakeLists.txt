@@ -52,9 +52,9 @@ srblab_add_test_suite(srblab_http_tests http srblab::http PkgConfig::HTTPLIB Pkg
 # The connection gate's framing and stream are private to http/ and tested directly.
 target_include_directories(srblab_http_tests PRIVATE ${PROJECT_SOURCE_DIR}/server/http
   ${CMAKE_CURRENT_SOURCE_DIR}/store ${CMAKE_CURRENT_SOURCE_DIR}/jobs)
-srblab_add_test_suite(srblab_cli_tests cli srblab::cli PkgConfig::HTTPLIB)
+srblab_add_test_suite(srblab_cli_tests cli srblab::cli PkgConfig::HTTPLIB CLI11::CLI11)
 target_include_directories(srblab_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/http
-  ${CMAKE_CURRENT_SOURCE_DIR}/store)
+  ${CMAKE_CURRENT_SOURCE_DIR}/store ${PROJECT_SOURCE_DIR}/server/cli)
 foreach(suite srblab_store_tests srblab_jobs_tests srblab_web_tests srblab_http_tests
         srblab_cli_tests)
   srblab_test_optimisation(${suite} -O0)

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "serve_options.h"
 #include "srblab/api/service.h"
 #include "srblab/http/plot_png.h"
 #include "srblab/http/request_fields.h"
@@ -28,15 +29,6 @@ namespace srblab::server {
 namespace {
 
 using nlohmann::json;
-
-constexpr int kMaxPort = 65535;
-constexpr int kMaxWorkers = 1024;
-constexpr int kMaxQueue = 100000;
-constexpr int kMaxRetainedRuns = 100000000;
-constexpr int kMaxStoreMb = 1 << 24;  // 16 TiB
-constexpr int kMaxTimeoutS = 3600;
-constexpr int kMaxConnections = 1 << 20;
-constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
 
 int ParseInt(const std::string& flag, const std::string& text, int lo, int hi) {
   static const std::regex kInt("[0-9]{1,9}");
@@ -95,47 +87,6 @@ std::string RouteNamesAccepting(api::MediaType type) {
     if (Accepts(r.accepts, type)) names += (names.empty() ? "" : ", ") + r.name;
   }
   return names;
-}
-
-// The connection gate's settings (http_server.h), each as a flag and an environment variable.
-struct ConnectionSetting {
-  const char* flag;
-  const char* env;
-  int lo, hi;
-  void (*set)(ServerOptions&, int);
-};
-
-constexpr ConnectionSetting kConnectionSettings[] = {
-    {"--header-timeout", "SRBLAB_HEADER_TIMEOUT", 1, kMaxTimeoutS,
-     [](ServerOptions& o, int v) { o.header_timeout = std::chrono::seconds(v); }},
-    {"--body-timeout", "SRBLAB_BODY_TIMEOUT", 1, kMaxTimeoutS,
-     [](ServerOptions& o, int v) { o.body_timeout = std::chrono::seconds(v); }},
-    {"--body-min-rate", "SRBLAB_BODY_MIN_RATE", 1, kMaxBodyRateKib,
-     [](ServerOptions& o, int v) { o.body_min_rate_kib = v; }},
-    {"--keep-alive-timeout", "SRBLAB_KEEP_ALIVE_TIMEOUT", 1, kMaxTimeoutS,
-     [](ServerOptions& o, int v) { o.keep_alive_timeout = std::chrono::seconds(v); }},
-    {"--max-connections", "SRBLAB_MAX_CONNECTIONS", 0, kMaxConnections,
-     [](ServerOptions& o, int v) { o.max_connections = v; }},
-    {"--max-connections-per-address", "SRBLAB_MAX_CONNECTIONS_PER_ADDRESS", 0, kMaxConnections,
-     [](ServerOptions& o, int v) { o.max_connections_per_address = v; }},
-};
-
-template <typename Env>
-void ParseConnectionEnv(const Env& env, ServerOptions& o) {
-  for (const ConnectionSetting& s : kConnectionSettings) {
-    if (auto v = env(s.env); !v.empty()) s.set(o, ParseInt(s.env, v, s.lo, s.hi));
-  }
-}
-
-bool TakeConnectionFlag(const std::vector<std::string>& args, std::size_t& i, ServerOptions& o) {
-  for (const ConnectionSetting& s : kConnectionSettings) {
-    std::string v;
-    if (TakeValue(args, i, s.flag, &v)) {
-      s.set(o, ParseInt(s.flag, v, s.lo, s.hi));
-      return true;
-    }
-  }
-  return false;
 }
 
 // The signal media type of a request file, by its extension (.csv, .wav, .flac).
@@ -222,31 +173,11 @@ std::string UsageText() {
   return R"(srblab: spherical roller bearing calculator
 
 usage:
-  srblab serve [--host 127.0.0.1] [--port 8080] [--data-dir ./data] [--workers N]
-               [--queue N] [--http-threads N] [--token T] [--cors ORIGIN]
-               [--drain-timeout SECONDS] [--read-timeout SECONDS]
-               [--write-timeout SECONDS] [--keep-alive-timeout SECONDS]
-               [--header-timeout SECONDS] [--body-timeout SECONDS] [--body-min-rate KIB_PER_S]
-               [--max-connections N] [--max-connections-per-address N]
-               [--store sqlite|postgresql://...]
-               [--instance NAME] [--max-runs N] [--max-store-mb MB] [--quiet]
-      HTTP service. --port 0 picks a free port (printed on stdout). --store sqlite (the
-      default) keeps runs in DATA_DIR/srblab.db; --store postgresql://user:pass@host/db
-      shares them between replicas, each with its own --instance name (default: hostname).
-      --max-runs / --max-store-mb evict the oldest finished, unpinned runs beyond that many
-      runs or MiB (0: no limit, the default); their URLs then answer 410.
-      Connections wait in an event loop until a request is whole: its head must arrive within
-      --header-timeout (10) of its first byte and its body within --body-timeout (10) plus
-      its size at --body-min-rate KiB/s (64), else 408; an idle connection is closed after
-      --keep-alive-timeout (5). At most --max-connections (0: 4096, below the open-file
-      limit) are held, --max-connections-per-address (64; 0: no cap, behind a front) from
-      one address, else 503.
-      Environment: SRBLAB_HOST, SRBLAB_PORT, SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE,
-      SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE, SRBLAB_INSTANCE, SRBLAB_MAX_RUNS,
-      SRBLAB_MAX_STORE_MB, SRBLAB_HEADER_TIMEOUT, SRBLAB_BODY_TIMEOUT, SRBLAB_BODY_MIN_RATE,
-      SRBLAB_KEEP_ALIVE_TIMEOUT, SRBLAB_MAX_CONNECTIONS, SRBLAB_MAX_CONNECTIONS_PER_ADDRESS
-      (flags win).
-      SIGTERM/SIGINT drain and exit 0.
+  srblab serve [OPTIONS]
+      HTTP service. Every option is a flag and an environment variable (flags win): `srblab
+      serve --help` lists them with their defaults and ranges, as does the configuration
+      table of docs/CONFIGURATION.md (`srblab config-table` prints it). SIGTERM/SIGINT
+      drain and exit 0.
   srblab run REQUEST.json --out DIR [--route NAME]
   srblab run SIGNAL.csv|.wav|.flac --route diagnose --out DIR [--set NAME=VALUE ...]
       One computation without HTTP: writes DIR/result.json, every CSV and PNG, and prints
@@ -260,81 +191,11 @@ usage:
       --shard, archive parts I, I+N, I+2N, ... written into the shared store, where the
       server streams them in order (GET /v1/runs/{id}/archive.tar). Kubernetes:
       --shard $JOB_COMPLETION_INDEX/N in an Indexed Job (docs/DEPLOY.md).
+  srblab config-table
+      The serve options as the Markdown table of docs/CONFIGURATION.md.
   srblab version
   srblab --help
 )";
-}
-
-ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetEnv& getenv) {
-  ServerOptions o;
-  auto env = [&](const char* name) -> std::string {
-    const char* v = getenv ? getenv(name) : nullptr;
-    return v ? v : "";
-  };
-  if (auto v = env("SRBLAB_HOST"); !v.empty()) o.host = v;
-  if (auto v = env("SRBLAB_PORT"); !v.empty()) o.port = ParseInt("SRBLAB_PORT", v, 0, kMaxPort);
-  if (auto v = env("SRBLAB_DATA_DIR"); !v.empty()) o.data_dir = v;
-  if (auto v = env("SRBLAB_WORKERS"); !v.empty()) {
-    o.workers = ParseInt("SRBLAB_WORKERS", v, 1, kMaxWorkers);
-  }
-  if (auto v = env("SRBLAB_QUEUE"); !v.empty()) o.queue = ParseInt("SRBLAB_QUEUE", v, 0, kMaxQueue);
-  if (auto v = env("SRBLAB_TOKEN"); !v.empty()) o.token = v;
-  if (auto v = env("SRBLAB_CORS"); !v.empty()) o.cors_origin = v;
-  if (auto v = env("SRBLAB_STORE"); !v.empty()) o.store = v;
-  if (auto v = env("SRBLAB_INSTANCE"); !v.empty()) o.instance = v;
-  if (auto v = env("SRBLAB_MAX_RUNS"); !v.empty()) {
-    o.max_runs = ParseInt("SRBLAB_MAX_RUNS", v, 0, kMaxRetainedRuns);
-  }
-  if (auto v = env("SRBLAB_MAX_STORE_MB"); !v.empty()) {
-    o.max_store_mb = ParseInt("SRBLAB_MAX_STORE_MB", v, 0, kMaxStoreMb);
-  }
-  ParseConnectionEnv(env, o);
-
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string v;
-    if (TakeValue(args, i, "--host", &v)) {
-      if (v.empty()) throw UsageError("--host must not be empty");
-      o.host = v;
-    } else if (TakeValue(args, i, "--port", &v)) {
-      o.port = ParseInt("--port", v, 0, kMaxPort);
-    } else if (TakeValue(args, i, "--data-dir", &v)) {
-      if (v.empty()) throw UsageError("--data-dir must not be empty");
-      o.data_dir = v;
-    } else if (TakeValue(args, i, "--workers", &v)) {
-      o.workers = ParseInt("--workers", v, 1, kMaxWorkers);
-    } else if (TakeValue(args, i, "--queue", &v)) {
-      o.queue = static_cast<std::size_t>(ParseInt("--queue", v, 0, kMaxQueue));
-    } else if (TakeValue(args, i, "--http-threads", &v)) {
-      o.http_threads = ParseInt("--http-threads", v, 1, kMaxWorkers);
-    } else if (TakeValue(args, i, "--token", &v)) {
-      o.token = v;
-    } else if (TakeValue(args, i, "--cors", &v)) {
-      o.cors_origin = v;
-    } else if (TakeValue(args, i, "--drain-timeout", &v)) {
-      o.drain_timeout = std::chrono::seconds(ParseInt("--drain-timeout", v, 0, 86400));
-    } else if (TakeValue(args, i, "--read-timeout", &v)) {
-      o.read_timeout = std::chrono::seconds(ParseInt("--read-timeout", v, 1, 3600));
-    } else if (TakeValue(args, i, "--write-timeout", &v)) {
-      o.write_timeout = std::chrono::seconds(ParseInt("--write-timeout", v, 1, 3600));
-    } else if (TakeConnectionFlag(args, i, o)) {
-      continue;
-    } else if (TakeValue(args, i, "--store", &v)) {
-      if (v.empty()) throw UsageError("--store must not be empty (sqlite or postgresql://...)");
-      o.store = v;
-    } else if (TakeValue(args, i, "--instance", &v)) {
-      if (v.empty()) throw UsageError("--instance must not be empty");
-      o.instance = v;
-    } else if (TakeValue(args, i, "--max-runs", &v)) {
-      o.max_runs = ParseInt("--max-runs", v, 0, kMaxRetainedRuns);
-    } else if (TakeValue(args, i, "--max-store-mb", &v)) {
-      o.max_store_mb = ParseInt("--max-store-mb", v, 0, kMaxStoreMb);
-    } else if (args[i] == "--quiet") {
-      o.log_requests = false;
-    } else {
-      throw UsageError("serve: unknown argument '" + args[i] + "'");
-    }
-  }
-  return o;
 }
 
 RunOptions ParseRunOptions(const std::vector<std::string>& args) {
@@ -463,13 +324,17 @@ int Main(int argc, char** argv) {
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   for (const std::string& a : rest) {
     if (a == "--help" || a == "-h") {
-      std::fputs(UsageText().c_str(), stdout);
+      std::fputs((command == "serve" ? ServeHelp() : UsageText()).c_str(), stdout);
       return 0;
     }
   }
   try {
     if (command == "version" || command == "--version") {
       std::printf("srblab %s\n", Version());
+      return 0;
+    }
+    if (command == "config-table") {
+      std::fputs(ServeOptionsMarkdown().c_str(), stdout);
       return 0;
     }
     if (command == "serve") {

@@ -22,10 +22,9 @@ class UsageError : public std::runtime_error {
 
 using GetEnv = std::function<const char*(const char*)>;
 
-// `srblab serve` flags (args after "serve"); flags override SRBLAB_HOST, SRBLAB_PORT,
-// SRBLAB_DATA_DIR, SRBLAB_WORKERS, SRBLAB_QUEUE, SRBLAB_TOKEN, SRBLAB_CORS, SRBLAB_STORE,
-// SRBLAB_INSTANCE, SRBLAB_MAX_RUNS and SRBLAB_MAX_STORE_MB, which override the defaults.
-// @throws UsageError.
+// `srblab serve` flags (args after "serve") over their environment variables (read through
+// `getenv`) over the defaults; every option is one CLI11 declaration (serve_options.cc, the
+// table of docs/CONFIGURATION.md). @throws UsageError.
 ServerOptions ParseServeOptions(const std::vector<std::string>& args, const GetEnv& getenv);
 
 struct RunOptions {
