@@ -3,7 +3,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
+
+#include "srblab/api/service.h"
 
 namespace srblab::server {
 
@@ -18,6 +23,34 @@ constexpr int kMaxTimeoutS = 3600;
 constexpr int kMaxDrainS = 86400;
 constexpr int kMaxConnections = 1 << 20;
 constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
+
+// --test-hold-jobs: a job holds at its first progress at or above this, twice the server's
+// 5 % progress write step (run_service.cc), so that the store holds a progress in (0, 1).
+constexpr double kHoldAtProgress = 0.1;
+constexpr auto kHoldPoll = std::chrono::milliseconds(10);  // how often the held job looks
+
+// Test only (`--test-hold-jobs FILE`, for tests/browser/pages_test.py, which drives the real
+// binary from outside): api::Compute, but a job stops at its first progress of at least
+// kHoldAtProgress below 1 and waits there while FILE exists (or until it is cancelled). A test
+// creates FILE, sees the job's progress between 0 and 1 for as long as it looks, and removes FILE
+// to let the job finish: no race with how fast the job runs.
+JobCompute HoldJobsWhileFileExists(const std::filesystem::path& file) {
+  return [file](const std::string& route, const nlohmann::json& normalized,
+                const api::JobControl& control) -> nlohmann::json {
+    api::JobControl held = control;
+    bool holding_done = false;
+    held.progress = [&](double p) {
+      if (control.progress) control.progress(p);
+      if (holding_done || !(p >= kHoldAtProgress && p < 1)) return;
+      holding_done = true;
+      std::error_code ec;
+      while (std::filesystem::exists(file, ec) && !(control.cancelled && control.cancelled())) {
+        std::this_thread::sleep_for(kHoldPoll);
+      }
+    };
+    return api::Compute(route, normalized, held);
+  };
+}
 
 int Seconds(std::chrono::milliseconds ms) {
   return static_cast<int>(std::chrono::duration_cast<std::chrono::seconds>(ms).count());
@@ -56,6 +89,8 @@ ServerOptions ServeFlags::ToServerOptions() const {
   out.body_timeout = std::chrono::seconds(body_timeout_s);
   out.keep_alive_timeout = std::chrono::seconds(keep_alive_timeout_s);
   out.log_requests = !quiet;
+  out.durability = durability == "relaxed" ? Durability::kRelaxed : Durability::kStrict;
+  if (!test_hold_jobs.empty()) out.job_compute = HoldJobsWhileFileExists(test_hold_jobs);
   return out;
 }
 
@@ -76,6 +111,11 @@ void DeclareServeOptions(CLI::App& app, ServeFlags& f) {
          "run store: sqlite (DATA_DIR/srblab.db, the default when empty) or "
          "postgresql://user:pass@host/db, shared by replicas")
       ->check(kNonEmpty);
+  option("--durability", f.durability, "SRBLAB_DURABILITY",
+         "strict: a SQLite run is synced to disk before its URL is answered; relaxed skips that "
+         "sync (faster jobs; a power cut or OS crash may lose the runs since the last "
+         "checkpoint, docs/RELIABILITY.md \"Durability\")")
+      ->check(CLI::IsMember({"strict", "relaxed"}));
   option("--instance", o.instance, "SRBLAB_INSTANCE",
          "this replica's stable name on PostgreSQL (empty: the hostname)")
       ->check(kNonEmpty);
@@ -131,6 +171,11 @@ void DeclareServeOptions(CLI::App& app, ServeFlags& f) {
          "connections from one client address (0: no cap, behind a front such as nginx)")
       ->check(CLI::Range(0, kMaxConnections));
   app.add_flag("--quiet", f.quiet, "no request log lines on stderr")->envname("SRBLAB_QUIET");
+  // Test only, and so out of the help and the table (group ""): holds each job at its first
+  // progress of 10 % or more while FILE exists (tests/browser/pages_test.py).
+  app.add_option("--test-hold-jobs", f.test_hold_jobs, "test only: hold jobs while FILE exists")
+      ->check(kNonEmpty)
+      ->group("");
 }
 
 std::vector<OptionRow> ServeOptionRows() {
@@ -139,7 +184,7 @@ std::vector<OptionRow> ServeOptionRows() {
   DeclareServeOptions(app, flags);
   std::vector<OptionRow> rows;
   for (const CLI::Option* opt : app.get_options()) {
-    if (opt == app.get_help_ptr()) continue;
+    if (opt == app.get_help_ptr() || opt->get_group().empty()) continue;
     rows.push_back({.flag = opt->get_name(false, true),
                     .env = opt->get_envname(),
                     .default_text = opt->get_default_str(),

@@ -21,6 +21,8 @@ struct ServeFlags {
   int drain_timeout_s = 0, read_timeout_s = 0, write_timeout_s = 0;
   int header_timeout_s = 0, body_timeout_s = 0, keep_alive_timeout_s = 0;
   bool quiet = false;
+  std::string durability = "strict";  // run_store.h Durability: "strict" or "relaxed"
+  std::string test_hold_jobs{};       // test only: HoldJobsWhileFileExists(this file)
 
   ServeFlags();
   ServerOptions ToServerOptions() const;

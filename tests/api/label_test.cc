@@ -59,7 +59,7 @@ TEST(Label, LengthIsCountedInCharacters) {
 }
 
 TEST(Label, MarkupIsPlainTextHere) {
-  // Escaping is the pages' work (tests/server/pages_test.cc): the API keeps the text as sent.
+  // Escaping is the pages' work (tests/http/pages_test.cc): the API keeps the text as sent.
   const json n = NormalizeRequest("force-profile", {{"label", "<script>alert(1)</script>"}});
   EXPECT_EQ(n["label"], "<script>alert(1)</script>");
 }

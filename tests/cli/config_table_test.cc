@@ -48,9 +48,9 @@ TEST(ConfigTable, ServeHelpNamesEveryFlagWithItsVariable) {
 // Each variable set alone to a value its flag takes gives what the flag gives.
 TEST(ConfigTable, EveryVariableSetsTheSameOptionAsItsFlag) {
   const std::map<std::string, std::string> values = {
-      {"--host", "10.0.0.1"},      {"--data-dir", "/tmp/x"}, {"--store", "sqlite"},
-      {"--instance", "replica-7"}, {"--token", "t0k"},       {"--cors", "*"},
-      {"--quiet", "true"}};
+      {"--host", "10.0.0.1"},      {"--data-dir", "/tmp/x"},   {"--store", "sqlite"},
+      {"--instance", "replica-7"}, {"--token", "t0k"},         {"--cors", "*"},
+      {"--quiet", "true"},         {"--durability", "relaxed"}};
   for (const OptionRow& r : ServeOptionRows()) {
     const auto known = values.find(r.flag);
     const std::string value = known != values.end() ? known->second : "7";
@@ -66,7 +66,8 @@ TEST(ConfigTable, EveryVariableSetsTheSameOptionAsItsFlag) {
         << o.drain_timeout.count() << '|' << o.read_timeout.count() << '|'
         << o.header_timeout.count() << '|' << o.body_timeout.count() << '|' << o.body_min_rate_kib
         << '|' << o.write_timeout.count() << '|' << o.keep_alive_timeout.count() << '|'
-        << o.max_connections << '|' << o.max_connections_per_address << '|' << o.log_requests;
+        << o.max_connections << '|' << o.max_connections_per_address << '|' << o.log_requests << '|'
+        << static_cast<int>(o.durability);
       return s.str();
     };
     EXPECT_EQ(key(by_env), key(by_flag)) << r.env;

@@ -1,7 +1,7 @@
 // POST /v1/diagnose through a live server: recorder files (WAV, FLAC, written by independent tools
 // into tests/testdata/audio/) with the other fields as query parameters, their refusals, and a
 // stored run's signal as the source, with the store's 404/409/410. The measured records through
-// every media type are tests/server/measured_records_test.py.
+// every media type are tests/http/measured_records_test.py.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

@@ -37,10 +37,11 @@ class JobsTest : public testing::ServerFixture {
   }
   json WaitForStatus(const std::string& id, const std::string& status) {
     json run;
-    for (int i = 0; i < 5000; ++i) {
-      run = Json(client().Get(("/v1/runs/" + id).c_str()));
-      if (run["status"] == status) return run;
-      std::this_thread::sleep_for(1ms);
+    if (testing::WaitUntil([&] {
+          run = Json(client().Get(("/v1/runs/" + id).c_str()));
+          return run["status"] == status;
+        })) {
+      return run;
     }
     ADD_FAILURE() << "run " << id << " never became " << status << ": " << run.dump();
     return run;
@@ -63,10 +64,10 @@ TEST_F(JobsTest, ProgressGoesFromZeroToOne) {
   constexpr double kHeldProgress =
       static_cast<double>(ControlledJob::kSteps - 1) / ControlledJob::kSteps;
   json run = WaitForStatus(id, "running");
-  for (int i = 0; i < 2000 && run["progress"].get<double>() < kHeldProgress - 1e-12; ++i) {
-    std::this_thread::sleep_for(1ms);
+  testing::WaitUntil([&] {
     run = Json(client().Get(("/v1/runs/" + id).c_str()));
-  }
+    return run["progress"].get<double>() >= kHeldProgress - 1e-12;
+  });
   EXPECT_NEAR(run["progress"].get<double>(), kHeldProgress, 1e-12);
   // The same request while it runs is the same job.
   auto again = PostJson(route.path, route.example_request.dump());

@@ -15,6 +15,7 @@
 
 #include "srblab/http/http_server.h"
 #include "temp_dir.h"
+#include "wait_until.h"
 
 namespace srblab::server::testing {
 

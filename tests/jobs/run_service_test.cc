@@ -12,6 +12,7 @@
 #include "controlled_job.h"
 #include "srblab/api/service.h"
 #include "temp_dir.h"
+#include "wait_until.h"
 
 namespace srblab::server {
 namespace {
@@ -51,9 +52,7 @@ TEST_F(RunServiceTest, QueuedJobsAreCancelledAtOnceAndTheQueueIsBounded) {
   EXPECT_EQ(service->Cancel(Id(2)), RunService::CancelOutcome::kCancelled);
   EXPECT_EQ(service->Get(Id(2))->status, RunStatus::kCancelled);
   job_.release = true;
-  for (int i = 0; i < 5000 && service->Get(Id(1))->status != RunStatus::kDone; ++i) {
-    std::this_thread::sleep_for(1ms);
-  }
+  testing::WaitUntil([&] { return service->Get(Id(1))->status == RunStatus::kDone; });
   EXPECT_EQ(service->Get(Id(1))->status, RunStatus::kDone);
   EXPECT_EQ(job_.started, 1) << "the cancelled job never ran";
   EXPECT_EQ(service->Cancel(Id(1)), RunService::CancelOutcome::kFinished);
@@ -65,12 +64,14 @@ TEST_F(RunServiceTest, ShutdownFailsQueuedJobsAndLetsRunningOnesFinishInTheGrace
   const auto& route = JobRoute();
   service->SubmitJob(route, {{"n", 1}}, Id(1));
   service->SubmitJob(route, {{"n", 2}}, Id(2));
-  for (int i = 0; i < 5000 && job_.started == 0; ++i) std::this_thread::sleep_for(1ms);
-  std::thread releaser([this] {
-    std::this_thread::sleep_for(20ms);
+  ASSERT_TRUE(testing::WaitUntil([&] { return job_.started == 1; }));
+  // The running job is released once Shutdown has failed the queued one, so that the worker
+  // cannot take it first, however the threads are scheduled; the grace is not a timing.
+  std::thread releaser([&] {
+    testing::WaitUntil([&] { return service->store().Get(Id(2))->status == RunStatus::kFailed; });
     job_.release = true;
   });
-  service->Shutdown(5s);
+  service->Shutdown(testing::kEventWaitBound);
   releaser.join();
   EXPECT_EQ(service->store().Get(Id(1))->status, RunStatus::kDone);
   auto queued = service->store().Get(Id(2));
@@ -93,9 +94,7 @@ TEST_F(RunServiceTest, ProgressIsStoredAtLeastEveryFivePercent) {
   };
   service = std::make_unique<RunService>(OpenSqliteRunStore(dir_.path()), 1, 1, compute);
   service->SubmitJob(JobRoute(), json::object(), Id(1));
-  for (int i = 0; i < 5000 && service->Get(Id(1))->status != RunStatus::kDone; ++i) {
-    std::this_thread::sleep_for(1ms);
-  }
+  testing::WaitUntil([&] { return service->Get(Id(1))->status == RunStatus::kDone; });
   service->Shutdown(1s);
   ASSERT_GE(seen.size(), 20u) << ::testing::PrintToString(seen);
   for (std::size_t i = 1; i < seen.size(); ++i) {

@@ -18,7 +18,7 @@ namespace {
 using nlohmann::json;
 using testing::MakeRun;
 
-// The tables of schema version 1 as an older srblab left them (server/sqlite_run_store.cc and
+// The tables of schema version 1 as an older srblab left them (server/store/sqlite_run_store.cc and
 // server/postgres_run_store.cc before retention).
 constexpr const char* kSqliteVersionOne = R"sql(
 CREATE TABLE schema_version (version INTEGER NOT NULL);
