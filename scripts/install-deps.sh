@@ -8,6 +8,7 @@
 #                                        scripts/container-test.sh uses (run by hand, not in CI)
 #   scripts/install-deps.sh --stress     only the CPU hog that scripts/stress-suite.sh runs beside
 #                                        the suite (run by hand, not in CI)
+#   scripts/install-deps.sh --bench      also the benchmark-only packages (BENCH_PACKAGES)
 set -euo pipefail
 
 BUILD_PACKAGES=(
@@ -46,6 +47,9 @@ CONTAINER_PACKAGES=(
 # The suite under load (scripts/stress-suite.sh, docs/RELIABILITY.md "The suite under load"):
 # stress-ng keeps both cores busy while ctest runs.
 STRESS_PACKAGES=(stress-ng)
+# Benchmarks only, never a build or test dependency: bench/textbook_envelope.py, the textbook
+# SciPy envelope method that docs/DIAGNOSIS.md compares the diagnosis against.
+BENCH_PACKAGES=(python3-numpy python3-scipy)
 
 if [[ "${1:-}" == "--print-runtime" ]]; then
   printf '%s\n' "${RUNTIME_PACKAGES[@]}"
@@ -57,6 +61,9 @@ elif [[ "${1:-}" == "--container" ]]; then
   wanted=("${CONTAINER_PACKAGES[@]}")
 elif [[ "${1:-}" == "--stress" ]]; then
   wanted=("${STRESS_PACKAGES[@]}")
+elif [[ "${1:-}" == "--bench" ]]; then
+  wanted=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}"
+    "${BENCH_PACKAGES[@]}")
 else
   wanted=("${BUILD_PACKAGES[@]}" "${TEST_PACKAGES[@]}" "${RUNTIME_PACKAGES[@]}")
   if ! command -v node >/dev/null || ! command -v npm >/dev/null; then

@@ -29,11 +29,12 @@ constexpr int kMaxBodyRateKib = 1 << 20;  // 1 GiB/s
 constexpr double kHoldAtProgress = 0.1;
 constexpr auto kHoldPoll = std::chrono::milliseconds(10);  // how often the held job looks
 
-// Test only (`--test-hold-jobs FILE`, for tests/browser/pages_test.py, which drives the real
-// binary from outside): api::Compute, but a job stops at its first progress of at least
-// kHoldAtProgress below 1 and waits there while FILE exists (or until it is cancelled). A test
-// creates FILE, sees the job's progress between 0 and 1 for as long as it looks, and removes FILE
-// to let the job finish: no race with how fast the job runs.
+// Test only (`--test-hold-jobs FILE`, for the tests that drive the real binary from outside:
+// tests/browser/pages_test.py, tests/http/fault_test.cc, tests/deploy/two_replicas_test.py):
+// api::Compute, but a job stops at its first progress of at least kHoldAtProgress below 1 and waits
+// there while FILE exists (or until it is cancelled). A test creates FILE, sees the job's progress
+// between 0 and 1 for as long as it looks, and removes FILE to let the job finish: no race with how
+// fast the job runs.
 JobCompute HoldJobsWhileFileExists(const std::filesystem::path& file) {
   return [file](const std::string& route, const nlohmann::json& normalized,
                 const api::JobControl& control) -> nlohmann::json {
@@ -114,7 +115,7 @@ void DeclareServeOptions(CLI::App& app, ServeFlags& f) {
   option("--durability", f.durability, "SRBLAB_DURABILITY",
          "strict: a SQLite run is synced to disk before its URL is answered; relaxed skips that "
          "sync (faster jobs; a power cut or OS crash may lose the runs since the last "
-         "checkpoint, docs/RELIABILITY.md \"Durability\")")
+         "checkpoint, docs/RELIABILITY.md \"Durability: a power cut\")")
       ->check(CLI::IsMember({"strict", "relaxed"}));
   option("--instance", o.instance, "SRBLAB_INSTANCE",
          "this replica's stable name on PostgreSQL (empty: the hostname)")
