@@ -2,8 +2,8 @@
 // call it): the four measured records of tests/testdata/measured/ give their known verdicts at
 // their true lines; the request fields do what they say; a stored run's signal (`source`) is
 // diagnosed; the plots and tables show the diagnosis. The server-level tests (media types,
-// status codes of the store) are tests/server/diagnose_test.cc and
-// tests/server/measured_records_test.py.
+// status codes of the store) are tests/http/diagnose_test.cc and
+// tests/http/measured_records_test.py.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
