@@ -7,3 +7,6 @@ target_link_libraries(srblab_cli PUBLIC srblab::http PRIVATE CLI11::CLI11)
 
 add_executable(srblab main.cc)
 target_link_libraries(srblab PRIVATE srblab::cli)
+# The binary stays at <build>/server/srblab, where scripts/run.sh, the Dockerfile, the README and
+# the docs' commands have always found it, whichever room its main() lives in.
+set_target_properties(srblab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/server)
