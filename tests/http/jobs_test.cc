@@ -88,12 +88,16 @@ TEST_F(JobsTest, ProgressGoesFromZeroToOne) {
 
 TEST_F(JobsTest, DeleteCancelsARunningJob) {
   const auto& route = JobRoute();
+  // The job acts on the cancel only once the DELETE has answered: otherwise a worker that stops
+  // before the DELETE reads the run back makes the answer 200 cancelled, which is right too.
+  job_.defer_cancel = true;
   const std::string id = Json(PostJson(route.path, route.example_request.dump()))["id"];
   WaitForStatus(id, "running");
   auto del = client().Delete(("/v1/runs/" + id).c_str());
   ASSERT_TRUE(del);
   EXPECT_EQ(del->status, 202) << del->body;
   EXPECT_EQ(Json(del)["cancel_requested"], true);
+  job_.defer_cancel = false;
   const json run = WaitForStatus(id, "cancelled");
   EXPECT_LT(run["progress"].get<double>(), 1.0);
   EXPECT_FALSE(run.contains("result"));

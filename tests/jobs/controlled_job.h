@@ -22,17 +22,22 @@ struct ControlledJob {
   static constexpr int kSteps = 20;
   std::atomic<bool> release{false};
   std::atomic<int> started{0};
+  // While set, a cancel is not acted on yet (the job still waits at its last step): a test can
+  // then see the answer a DELETE gives for a job that is still running, with no race against
+  // the worker, and clear it to let the job stop.
+  std::atomic<bool> defer_cancel{false};
 
   JobCompute Compute() {
     return [this](const std::string&, const json&, const api::JobControl& control) -> json {
+      const auto stop = [&] { return !defer_cancel && control.cancelled(); };
       ++started;
       control.progress(0);
       for (int i = 1; i <= kSteps; ++i) {
         while (i == kSteps && !release) {
-          if (control.cancelled()) throw api::Cancelled();
+          if (stop()) throw api::Cancelled();
           std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
-        if (control.cancelled()) throw api::Cancelled();
+        if (stop()) throw api::Cancelled();
         control.progress(static_cast<double>(i) / kSteps);
       }
       return json{{"steps", kSteps}};
